@@ -5,11 +5,22 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <random>
 #include <vector>
 
 namespace spool::bench {
 inline double min_of(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); }
 inline double max_of(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
+
+/// 1024 reproducible uniform values in [lo, hi]: the benchmarks cycle through them.
+template <class T>
+std::vector<T> values(double lo, double hi, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> d(lo, hi);
+  std::vector<T> v(1024);
+  for (auto& x : v) x = static_cast<T>(d(gen));
+  return v;
+}
 }  // namespace spool::bench
 
 #define SPOOL_BENCHMARK(...)          \

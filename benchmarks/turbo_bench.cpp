@@ -17,14 +17,7 @@ namespace {
 using namespace spool;
 using namespace spool::units;
 
-template <class T>
-std::vector<T> values(double lo, double hi, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<double> d(lo, hi);
-  std::vector<T> v(1024);
-  for (auto& x : v) x = static_cast<T>(d(gen));
-  return v;
-}
+using spool::bench::values;
 
 template <class T>
 void BM_ExtendedEllipse(benchmark::State& state) {

@@ -12,6 +12,7 @@ add_executable(spool_tests
   allocation_guard_test.cpp
   control/lowpass_test.cpp
   control/pid_test.cpp
+  control/speed_controller_test.cpp
   control/conditional_integrator_test.cpp
   control/state_space_test.cpp
   control/lqr_test.cpp
@@ -25,6 +26,7 @@ add_executable(spool_tests
   turbo/models_test.cpp
   turbo/real_maps_test.cpp
   setpoint/setpoint_test.cpp
+  compensator/compensator_test.cpp
   maps/table_test.cpp
   maps/map_reader_test.cpp
   sim/step_response_test.cpp

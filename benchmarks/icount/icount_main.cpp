@@ -2,9 +2,12 @@
 // Run through `benchmarks/icount/icount.py run`, which reads the counts.
 #include "icount.hpp"
 
+#include "spool/compensator/empirical_compensator.hpp"
+#include "spool/compensator/physical_compensator.hpp"
 #include "spool/control/conditional_integrator.hpp"
 #include "spool/control/lowpass.hpp"
 #include "spool/control/pid.hpp"
+#include "spool/control/speed_controller.hpp"
 #include "spool/control/state_space.hpp"
 #include "spool/detect/cusum.hpp"
 #include "spool/setpoint/map_setpoint.hpp"
@@ -294,8 +297,66 @@ void cusum_cases(const std::string& scalar_name) {
   count_steps("cusum_threshold_test/" + scalar_name + "/nonfinite", end_stop, nonfinite);
 }
 
+// ---- compensators (4.33)-(4.36), (4.28)-(4.32), and the speed loop through them ----------
+
+inline const EmpiricalCompensatorParameters empirical_compensator{9.0e4, 1500.0, 1.2, 4.0e4, 900.0, kg_per_s(0.03),
+                                                                   kg_per_s(0.2)};
+inline const PhysicalCompensatorParameters<SquareRootTurbine<double>> physical_compensator{
+    kelvin(950.0), 1500.0, 8.0, 1.5e-6, 5.4e-6, 2.0, {2.0e-5, 1.5}, {{4.3e-4}, exhaust<double>()}, rpm(260000.0)};
+
+template <class T, class C>
+void compensator_case(const std::string& base, const std::string& scalar_name, const C& comp, std::size_t n) {
+  using Op = CompensatorInput<T>;
+  struct In {
+    T speed, position;
+    Op op;
+  };
+  const auto m = finite_signal<T>(n, 0.04, 0.16, 3), u = finite_signal<T>(n, 0.0, 1.0, 4);
+  const auto bad = nonfinite_signal<T>(n);
+  std::vector<In> tracking, saturated, nonfinite;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Op op{kg_per_s(m[k]), kg_per_s(m[k] / T(14.7)), Pa(T(1e5)), kelvin(T(298))};
+    const auto r = comp.range(op);
+    tracking.push_back({comp.speed(ratio(u[k]), op).value(), u[k], op});
+    saturated.push_back({k % 2 ? T(1.5) * r.closed.value() : T(0.5) * r.open.value(), u[k], op});
+    nonfinite.push_back({bad[k], bad[(k + 1) % n], Op{kg_per_s(bad[(k + 2) % n]), kg_per_s(T(0)), Pa(T(1e5)), kelvin(T(298))}});
+  }
+  auto inverse = evaluation<T, In>([comp](const In& in) { return comp.inverse(rad_per_s(in.speed), in.op).position.value(); });
+  auto forward = evaluation<T, In>([comp](const In& in) { return comp.speed(ratio(in.position), in.op).value(); });
+  count_steps(base + "_inverse/" + scalar_name + "/tracking", inverse, tracking);
+  count_steps(base + "_inverse/" + scalar_name + "/saturated", inverse, saturated);
+  count_steps(base + "_inverse/" + scalar_name + "/nonfinite", inverse, nonfinite);
+  count_steps(base + "_forward/" + scalar_name + "/normal", forward, tracking);
+  count_steps(base + "_forward/" + scalar_name + "/nonfinite", forward, nonfinite);
+
+  // the speed loop: PI on 1/(0.25 s + 1) at 10 ms, through this compensator
+  auto ctrl = design_speed_controller(PidParameters{2.5, 0.25, 0.0}, PidOptions{seconds(0.01), 0.1, 0.0, 30000.0, false, 1.0}, comp)
+                  .value();
+  using CIn = typename decltype(ctrl)::input;
+  std::vector<CIn> c_tracking, c_saturated, c_nonfinite;
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& t = tracking[k];
+    c_tracking.push_back({rad_per_s(t.speed), rad_per_s(t.speed * T(0.999)), t.op});
+    c_saturated.push_back({rad_per_s(saturated[k].speed), rad_per_s(tracking[k].speed), t.op});
+    c_nonfinite.push_back({rad_per_s(bad[k]), rad_per_s(bad[(k + 1) % n]), nonfinite[k].op});
+  }
+  const std::string loop = "speed_controller_" + base.substr(base.find('_') + 1) + "/" + scalar_name;
+  count_steps(loop + "/tracking", ctrl, c_tracking);
+  count_steps(loop + "/saturated", ctrl, c_saturated);
+  count_steps(loop + "/nonfinite", ctrl, c_nonfinite);
+}
+
+template <class T>
+void compensator_cases(const std::string& scalar_name) {
+  compensator_case<T>("compensator_empirical", scalar_name, design_empirical_compensator<T>(empirical_compensator).value(),
+                      steps);
+  compensator_case<T>("compensator_physical", scalar_name, design_physical_compensator<T>(physical_compensator).value(),
+                      steps / 50);  // the bisection of f_turb costs ~40k instructions: fewer steps keep CI short
+}
+
 template <class T>
 void all_cases(const std::string& scalar_name) {
+  compensator_cases<T>(scalar_name);
   cusum_cases<T>(scalar_name);
   turbo_cases<T>(scalar_name);
   setpoint_cases<T>(scalar_name);

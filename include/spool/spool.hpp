@@ -15,6 +15,7 @@
 #include "spool/control/lqr.hpp"
 #include "spool/control/pade.hpp"
 #include "spool/control/pid.hpp"
+#include "spool/control/speed_controller.hpp"
 #include "spool/control/state_space.hpp"
 
 #include "spool/maps/map_data.hpp"
@@ -33,6 +34,12 @@
 #include "spool/setpoint/physical_setpoint.hpp"
 #include "spool/setpoint/setpoint_ports.hpp"
 #include "spool/setpoint/zero_slope_setpoint.hpp"
+
+#include "spool/compensator/compensator.hpp"
+#include "spool/compensator/empirical_compensator.hpp"
+#include "spool/compensator/fit_empirical_compensator.hpp"
+#include "spool/compensator/fit_physical_compensator.hpp"
+#include "spool/compensator/physical_compensator.hpp"
 
 #include "spool/detect/cusum.hpp"
 #include "spool/ident/fit_metric.hpp"

@@ -1,0 +1,136 @@
+#include "spool/control/speed_controller.hpp"
+#include "spool/compensator/empirical_compensator.hpp"
+#include "spool/compensator/physical_compensator.hpp"
+
+#include "compensator/test_compensators.hpp"
+#include "reference/compensator_reference.hpp"
+#include "support/allocation_guard.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <type_traits>
+#include <vector>
+
+using namespace spool;
+using namespace spool::units;
+namespace ref = spool::reference;
+
+static_assert(assert_block<SpeedController<EmpiricalCompensator<float>>>());
+static_assert(assert_block<SpeedController<PhysicalCompensator<double>>>());
+
+namespace {
+const EmpiricalCompensatorParameters empirical = test::empirical_compensator;
+auto physical() { return test::physical_compensator(); }
+template <class C>
+C make() {
+  if constexpr (std::is_same_v<C, EmpiricalCompensator<typename C::scalar>>)
+    return *design_empirical_compensator<typename C::scalar>(empirical);
+  else
+    return *design_physical_compensator<typename C::scalar>(physical());
+}
+
+constexpr double Ts = 0.01, T_plant = 0.25, lambda = 0.1;
+const PidParameters pi_params{T_plant / lambda, T_plant, 0.0};  // IMC PI for 1/(sT + 1) (4.40)-(4.44), no delay
+const PidOptions pid_options{seconds(Ts), 0.1, 0.0, 30000.0, false, 1.0};
+
+// The plant: turbo speed lags f_turb(u) with time constant T (4.37), zero-order hold
+struct Plant {
+  double a = std::exp(-Ts / T_plant), w = 0;
+  template <class C>
+  double step(const C& c, double u, const CompensatorInput<typename C::scalar>& op) {
+    w = a * w + (1 - a) * static_cast<double>(c.speed(ratio(static_cast<typename C::scalar>(u)), op).value());
+    return w;
+  }
+};
+}  // namespace
+
+TEMPLATE_TEST_CASE("through an exact compensator the speed loop is the linear loop of the virtual signal",
+                   "[control][speed_controller]", EmpiricalCompensator<double>, PhysicalCompensator<double>) {
+  using C = TestType;
+  const C comp = make<C>();
+  auto ctrl = design_speed_controller(pi_params, pid_options, comp);
+  REQUIRE(ctrl);
+  const CompensatorInput<double> op{kg_per_s(0.1), kg_per_s(0.1 / 14.7), Pa(ref::compensator_p_amb), kelvin(ref::compensator_t_amb)};
+  const auto range = comp.range(op);
+  const double w0 = 0.5 * (range.open.value() + range.closed.value()), w1 = w0 + 0.2 * (range.closed.value() - w0);
+  Plant plant;
+  plant.w = w0;
+  ctrl->reset(comp.inverse(rad_per_s(w0), op).position, op);
+  // the same loop by hand, on the virtual signal only: PI (4.46) on 1/(sT+1) under ZOH
+  double ref_w = w0, ref_i = w0, worst = 0;
+  const double kp = pi_params.Kp, ki = pi_params.Kp * Ts / pi_params.Ti;
+  for (int k = 0; k < 300; ++k) {
+    const double r = k < 10 ? w0 : w1;
+    const auto out = ctrl->step({rad_per_s(r), rad_per_s(plant.w), op});
+    REQUIRE(out.saturation == CompensatorSaturation::none);
+    const double e = r - ref_w;
+    ref_i += ki * e;
+    const double v = kp * e + ref_i;
+    ref_w = plant.a * ref_w + (1 - plant.a) * v;
+    plant.step(comp, out.position.value(), op);
+    worst = std::max(worst, std::abs(plant.w - ref_w) / w0);
+  }
+  INFO("worst relative deviation from the linear loop " << worst);
+  CHECK(worst < 1e-9);
+  CHECK(plant.w == Approx(w1).epsilon(1e-6));  // no static error
+}
+
+TEST_CASE("anti-windup through f_turb: the wastegate leaves the closed stop as soon as the request falls",
+          "[control][speed_controller]") {
+  const auto comp = make<EmpiricalCompensator<double>>();
+  const CompensatorInput<double> op{kg_per_s(0.1), kg_per_s(0.0), Pa(1e5), kelvin(298.0)};
+  const double w_closed = comp.range(op).closed.value();
+  // the same PI: once through the compensator's anti-windup, once limited only by its own wide
+  // output limits (a PID that does not know the compensator's range at this air flow)
+  auto with = *design_speed_controller(pi_params, pid_options, comp);
+  PidOptions wide = pid_options;
+  wide.output_max = 1e5;
+  auto without = *design_pid<double, si::angular_velocity>(pi_params, wide);
+  Plant p1, p2;
+  p1.w = p2.w = 0.8 * w_closed;
+  int left_with = -1, left_without = -1;
+  for (int k = 0; k < 600; ++k) {
+    const double r = k < 300 ? 1.3 * w_closed : 0.7 * w_closed;  // unreachable for 3 s, then reachable
+    const auto o1 = with.step({rad_per_s(r), rad_per_s(p1.w), op});
+    const auto v2 = without.step({rad_per_s(r), rad_per_s(p2.w)});
+    const double u2 = comp.inverse(v2.u, op).position.value();
+    p1.step(comp, o1.position.value(), op);
+    p2.step(comp, u2, op);
+    if (k >= 300 && left_with < 0 && o1.position.value() > 0) left_with = k - 300;
+    if (k >= 300 && left_without < 0 && u2 > 0) left_without = k - 300;
+    if (k == 299) {
+      CHECK(o1.position.value() == 0.0);
+      CHECK(o1.saturation == CompensatorSaturation::closed);
+      CHECK(with.pid().integrator() <= w_closed * (1 + 1e-12));
+    }
+  }
+  INFO("samples to leave the stop: with " << left_with << ", without " << left_without);
+  CHECK(left_with == 0);
+  CHECK((left_without < 0 || left_without > 10));
+  CHECK(p1.w == Approx(0.7 * w_closed).epsilon(1e-4));
+}
+
+TEMPLATE_TEST_CASE("the speed controller steps without allocating and stays within the travel for any input",
+                   "[control][speed_controller][hostile]", float, double) {
+  using T = TestType;
+  auto ctrl = *design_speed_controller(pi_params, pid_options, *design_physical_compensator<T>(physical()));
+  const T nan = std::numeric_limits<T>::quiet_NaN(), inf = std::numeric_limits<T>::infinity();
+  const std::vector<T> values{nan, inf, -inf, T(0), T(-1), T(0.1), T(8000), T(1e30)};
+  bool ok = true;
+  std::size_t counted = 0;
+  {
+    test::AllocationGuard guard;
+    for (T r : values)
+      for (T y : values)
+        for (T m : values) {
+          const auto out = ctrl.step({rad_per_s(r), rad_per_s(y), {kg_per_s(m), kg_per_s(T(0.007)), Pa(T(1e5)), kelvin(T(298))}});
+          const T u = out.position.value();
+          ok = ok && std::isfinite(u) && u >= T(0) && u <= T(1) && std::isfinite(out.virtual_speed.value());
+        }
+    counted = guard.allocations();
+  }
+  CHECK(ok);
+  CHECK(counted == 0);
+}
