@@ -5,6 +5,7 @@ add_executable(spool_benchmarks
   control_bench.cpp
   turbo_bench.cpp
   compensator_bench.cpp
+  actuator_bench.cpp
 )
 target_link_libraries(spool_benchmarks PRIVATE spool::spool benchmark::benchmark_main)
 target_include_directories(spool_benchmarks PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

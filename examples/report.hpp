@@ -17,6 +17,18 @@ inline bool plot(const std::string& path, const std::string& script) {
   return std::system(("gnuplot '" + path + "'").c_str()) == 0;
 }
 
+/// Writes columns of equal length as CSV with a header line. Returns false if the file cannot be written.
+inline bool write_csv(const std::string& path, const std::string& header, const std::vector<const std::vector<double>*>& columns) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) return false;
+  std::fprintf(f, "%s\n", header.c_str());
+  const std::size_t n = columns.empty() ? 0 : columns.front()->size();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < columns.size(); ++j)
+      std::fprintf(f, j + 1 < columns.size() ? "%.9g," : "%.9g\n", (*columns[j])[i]);
+  return std::fclose(f) == 0;
+}
+
 /// A JSON number: finite values as %.10g, anything else as null.
 inline std::string json_number(double v) {
   if (!(v == v) || v > 1.7e308 || v < -1.7e308) return "null";

@@ -27,6 +27,7 @@ add_executable(spool_tests
   turbo/real_maps_test.cpp
   setpoint/setpoint_test.cpp
   compensator/compensator_test.cpp
+  servo/servo_test.cpp
   maps/table_test.cpp
   maps/map_reader_test.cpp
   sim/step_response_test.cpp

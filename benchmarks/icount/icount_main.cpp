@@ -2,6 +2,7 @@
 // Run through `benchmarks/icount/icount.py run`, which reads the counts.
 #include "icount.hpp"
 
+#include "spool/servo/wastegate_servo.hpp"
 #include "spool/compensator/empirical_compensator.hpp"
 #include "spool/compensator/physical_compensator.hpp"
 #include "spool/control/conditional_integrator.hpp"
@@ -354,8 +355,48 @@ void compensator_cases(const std::string& scalar_name) {
                       steps / 50);  // the bisection of f_turb costs ~40k instructions: fewer steps keep CI short
 }
 
+// ---- the electric wastegate servo (section 4.5) -------------------------------------------
+
+/// The servo with its end stops known: reset() (which the harness calls first) skips the search.
+template <class T>
+struct RunningServo {
+  using scalar = T;
+  using input = typename WastegateServo<T>::input;
+  using output = typename WastegateServo<T>::output;
+  WastegateServo<T> servo;
+  output step(const input& in) noexcept { return servo.step(in); }
+  void reset() noexcept { servo.reset(T(0.12), T(0.84)); }
+};
+
+template <class T>
+void servo_cases(const std::string& scalar_name) {
+  const auto base = design_wastegate_servo<T>({16.0, ms(20.0), ms(2.0)}, {}).value();
+  using In = typename WastegateServo<T>::input;
+  const auto r = finite_signal<T>(steps, 0.05, 0.95, 3), y = finite_signal<T>(steps, 0.12, 0.84, 4);
+  const auto bad = nonfinite_signal<T>(steps);
+  std::vector<In> tracking, saturating, closed, search, nonfinite;
+  for (std::size_t k = 0; k < steps; ++k) {
+    // tracking: the set point moves slowly and the reading is near it (sensor units 0.12..0.84)
+    const T rk = T(0.5) + T(0.3) * std::sin(T(1e-3) * static_cast<T>(k));
+    tracking.push_back({ratio(rk), T(0.12) + T(0.72) * (rk + T(0.002) * (y[k] - T(0.48)))});
+    saturating.push_back({ratio(r[k]), y[k]});                       // jumps: limits and soft landing
+    closed.push_back({ratio(T(0)), T(0.12) + T(0.0005) * (y[k] - T(0.48))});  // sealing at the closed stop
+    if (k < 7000)  // a valve still moving when the search gives up at 8 s: the sweeps themselves
+      search.push_back({ratio(r[k]), T(0.12) + T(0.72) * static_cast<T>(k % 2000) / T(2000)});
+    nonfinite.push_back({ratio(bad[k]), bad[(k + 1) % steps]});
+  }
+  RunningServo<T> running{base};
+  count_steps("wastegate_servo/" + scalar_name + "/tracking", running, tracking);
+  count_steps("wastegate_servo/" + scalar_name + "/saturating", running, saturating);
+  count_steps("wastegate_servo/" + scalar_name + "/sealing", running, closed);
+  count_steps("wastegate_servo/" + scalar_name + "/nonfinite", running, nonfinite);
+  auto searching = base;
+  count_steps("wastegate_servo/" + scalar_name + "/searching", searching, search);
+}
+
 template <class T>
 void all_cases(const std::string& scalar_name) {
+  servo_cases<T>(scalar_name);
   compensator_cases<T>(scalar_name);
   cusum_cases<T>(scalar_name);
   turbo_cases<T>(scalar_name);

@@ -35,6 +35,9 @@
 #include "spool/setpoint/setpoint_ports.hpp"
 #include "spool/setpoint/zero_slope_setpoint.hpp"
 
+#include "spool/servo/end_stop_search.hpp"
+#include "spool/servo/wastegate_servo.hpp"
+
 #include "spool/compensator/compensator.hpp"
 #include "spool/compensator/empirical_compensator.hpp"
 #include "spool/compensator/fit_empirical_compensator.hpp"
@@ -47,4 +50,8 @@
 #include "spool/ident/superposition.hpp"
 #include "spool/spectral/spectrum.hpp"
 
+#include "spool/plant/electric_actuator.hpp"
+#include "spool/plant/exhaust_pulsation.hpp"
+#include "spool/plant/vacuum_actuator.hpp"
+#include "spool/sim/servo_loop.hpp"
 #include "spool/sim/step_response.hpp"
