@@ -14,8 +14,9 @@
 // on [0, 1] for a higher-degree (monotone) area polynomial. The forward direction
 // f_turb(u) is the speed at which this chain gives u: the chain falls monotonically with
 // N_t (more speed needs more turbine flow, so less wastegate flow at a higher p_em), and
-// at N_t -> 0 it asks for an infinitely open wastegate, so bisection on [0, N_max] finds
-// it, in a fixed number of halvings (the scalar's mantissa bits plus two): bounded.
+// at N_t -> 0 it asks for an infinitely open wastegate, so the root is bracketed by
+// [0, N_max] and found by the Illinois variant of regula falsi in at most the scalar's
+// mantissa bits plus two steps: bounded.
 // The turbine is any TFP model of spool/turbo/turbine.hpp (SquareRootTurbine,
 // RestrictionTurbine); the parameters come from fit_physical_compensator().
 #pragma once
@@ -119,18 +120,42 @@ class PhysicalCompensator {
     }
   }
 
-  /// f_turb: the speed at which the chain gives position u (bisection on [0, N_max]).
+  /// f_turb: the speed at which the chain gives position u: the root of g(N) = u(N) - u on
+  /// [0, N_max] by the Illinois variant of regula falsi. It keeps the root bracketed like
+  /// bisection but converges superlinearly on this smooth, monotone chain; a step that would
+  /// leave the bracket, or one from the end where g is infinite (N = 0), bisects instead.
+  /// It stops when the bracket is a few ulps wide, after at most `halvings` steps.
   [[nodiscard]] units::AngularVelocity<T> speed(units::Ratio<T> position, const CompensatorInput<T>& op) const noexcept {
     if (!valid(op)) return units::AngularVelocity<T>::from_value(T(0));
     const T u = std::isnan(position.value()) ? T(1) : std::clamp(position.value(), T(0), T(1));
     const Exhaust e = exhaust(op);
     T lo = T(0), hi = w_max_;
-    if (unclamped_position(hi, e) >= u) return units::AngularVelocity<T>::from_value(hi);
-    for (int i = 0; i < halvings; ++i) {
-      const T mid = T(0.5) * (lo + hi);
-      (unclamped_position(mid, e) > u ? lo : hi) = mid;  // a NaN counts as "too slow"
+    T g_lo = std::numeric_limits<T>::infinity(), g_hi = unclamped_position(hi, e) - u;
+    if (!(g_hi < T(0))) return units::AngularVelocity<T>::from_value(hi);
+    int side = 0;
+    T best = hi, g_best = -g_hi;  // the evaluated speed with the smallest |g|
+    for (int i = 0; i < halvings && hi - lo > T(4) * std::numeric_limits<T>::epsilon() * hi; ++i) {
+      T mid = std::isfinite(g_lo) ? hi - g_hi * (hi - lo) / (g_hi - g_lo) : T(0.5) * (lo + hi);
+      if (!(mid > lo && mid < hi)) mid = T(0.5) * (lo + hi);
+      const T g = unclamped_position(mid, e) - u;
+      if (std::abs(g) < g_best) {
+        best = mid;
+        g_best = std::abs(g);
+      }
+      if (!(g <= T(0))) {  // still too slow; a NaN counts as too slow
+        lo = mid;
+        g_lo = g;
+        if (side > 0) g_hi *= T(0.5);  // the same end twice: the Illinois halving of the other
+        side = 1;
+      } else {
+        hi = mid;
+        g_hi = g;
+        if (side < 0) g_lo *= T(0.5);
+        side = -1;
+      }
+      if (g == T(0)) break;
     }
-    return units::AngularVelocity<T>::from_value(T(0.5) * (lo + hi));
+    return units::AngularVelocity<T>::from_value(best);
   }
 
   /// f_turb^-1: (4.28)-(4.32) at the requested speed, clamped to the travel.
