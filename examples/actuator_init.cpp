@@ -33,14 +33,7 @@ Outcome search(plant::ElectricActuatorParameters p, double lo = 0.0, double hi =
   act.set_position(std::clamp(0.3, lo, hi));
   act.restrict_travel(lo, hi);
   auto servo = design_wastegate_servo<double>({p.gain, seconds(p.time_constant), seconds(p.delay)}, {}).value();
-  sim::ServoTrace all;
-  while (servo.mode() == ServoMode::searching && act.time() < 10.0) {
-    auto tr = sim::run_servo(servo, act, [](double) { return 0.5; }, Ts, Ts);
-    all.t.push_back(tr.t[0]);
-    all.measured.push_back(tr.measured[0]);
-    all.position.push_back(tr.position[0]);
-    all.duty.push_back(tr.duty[0]);
-  }
+  auto all = sim::run_search(servo, act, Ts);
   return {all, servo};
 }
 

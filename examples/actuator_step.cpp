@@ -12,6 +12,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -42,7 +44,7 @@ int main(int argc, char** argv) {
     plant::ElectricActuator act(p, exhaust, 3);
     act.set_position(0.3);
     auto servo = servo0;
-    while (servo.mode() == ServoMode::searching) sim::run_servo(servo, act, [](double) { return 0.5; }, Ts, Ts);
+    sim::run_search(servo, act, Ts);
     sim::run_servo(servo, act, [f = from](double) { return f; }, 0.5, Ts);
     const auto tr = sim::run_servo(servo, act, [f = to](double) { return f; }, 0.6, Ts);
     // settling band +-2 % of travel, as the full-travel criterion is stated
@@ -60,23 +62,33 @@ int main(int argc, char** argv) {
     }
     offset += 0.6;
   }
-  // soft landing: the speed at which the valve meets the stop in the full-travel steps
-  std::printf("\n%-14s %26s %26s\n", "step (travel)", "impact, soft landing [1/s]", "impact, without [1/s]");
+  // soft landing: the speed at which the valve meets the stop in the full-travel steps (over the
+  // 2 s after the step), the first contact and the highest of all contacts, each as the mean
+  // over eight noise and pulsation seeds (the contact speed is a random variable under both)
+  std::printf("\n%-14s %-22s %24s %24s\n", "step (travel)", "contact speed [1/s]", "with soft landing", "without");
+  constexpr int seeds = 8;
   for (auto [from, to] : {std::pair{0.0, 1.0}, {1.0, 0.0}}) {
-    double impact[2];
+    double first[2] = {0, 0}, highest[2] = {0, 0}, worst[2] = {0, 0};
     for (int soft = 1; soft >= 0; --soft) {
       WastegateServoOptions o;
       o.soft_landing = soft == 1;
-      auto servo = design_wastegate_servo<double>({p.gain, seconds(p.time_constant), seconds(p.delay)}, o).value();
-      plant::ElectricActuator act(p, exhaust, 3);
-      act.set_position(0.3);
-      while (servo.mode() == ServoMode::searching) sim::run_servo(servo, act, [](double) { return 0.5; }, Ts, Ts);
-      sim::run_servo(servo, act, [f = from](double) { return f; }, 0.5, Ts);
-      act.clear_impacts();
-      sim::run_servo(servo, act, [f = to](double) { return f; }, 0.6, Ts);
-      impact[soft] = act.max_impact_speed();
+      const auto servo1 = design_wastegate_servo<double>({p.gain, seconds(p.time_constant), seconds(p.delay)}, o).value();
+      for (int seed = 1; seed <= seeds; ++seed) {
+        auto servo = servo1;
+        plant::ElectricActuator act(p, exhaust, static_cast<std::uint32_t>(seed));
+        act.set_position(0.3);
+        sim::run_search(servo, act, Ts);
+        sim::run_servo(servo, act, [f = from](double) { return f; }, 0.5, Ts);
+        act.clear_impacts();
+        sim::run_servo(servo, act, [f = to](double) { return f; }, 2.0, Ts);
+        first[soft] += act.first_impact_speed() / seeds;
+        highest[soft] += act.max_impact_speed() / seeds;
+        worst[soft] = std::max(worst[soft], act.max_impact_speed());
+      }
     }
-    std::printf("%4.2f -> %4.2f   %26.3f %26.3f\n", from, to, impact[1], impact[0]);
+    std::printf("%4.2f -> %4.2f   %-22s %24.3f %24.3f  (%.1f times)\n", from, to, "first, mean", first[1], first[0], first[0] / first[1]);
+    std::printf("%14s %-22s %24.3f %24.3f  (%.1f times)\n", "", "highest, mean", highest[1], highest[0], highest[0] / highest[1]);
+    std::printf("%14s %-22s %24.3f %24.3f  (%.1f times)\n", "", "highest of all seeds", worst[1], worst[0], worst[0] / worst[1]);
   }
 
   const std::string stem = out + "/actuator_step";

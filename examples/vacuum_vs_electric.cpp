@@ -29,7 +29,7 @@ constexpr double Ts = 1e-3;
 WastegateServo<double> searched_servo(plant::ElectricActuator& act) {
   const auto& p = act.parameters();
   auto servo = design_wastegate_servo<double>({p.gain, seconds(p.time_constant), seconds(p.delay)}, {}).value();
-  while (servo.mode() == ServoMode::searching) sim::run_servo(servo, act, [](double) { return 0.5; }, Ts, Ts);
+  sim::run_search(servo, act, Ts);
   return servo;
 }
 

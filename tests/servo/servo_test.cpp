@@ -47,13 +47,15 @@ struct Rig {
   sim::ServoTrace run(const std::function<double(double)>& r, double duration) { return sim::run_servo(srv, act, r, duration, Ts); }
   /// Runs the search to its end (or 10 s); returns the time it took.
   double search() {
-    while (srv.mode() == ServoMode::searching && act.time() < 10.0) run([](double) { return 0.5; }, Ts);
+    sim::run_search(srv, act, Ts);
     return act.time();
   }
-  /// After the search: holds `from` for 0.5 s, then steps to `to`; the trace of the step.
+  /// After the search: holds `from` for 0.5 s, then steps to `to`; the trace of the step
+  /// (the actuator counts the stop contacts of the step only).
   sim::ServoTrace step(double from, double to, double duration = 1.0) {
     search();
     run([from](double) { return from; }, 0.5);
+    act.clear_impacts();
     return run([to](double) { return to; }, duration);
   }
 };
@@ -91,6 +93,12 @@ TEST_CASE("design_wastegate_servo names bad parameters", "[actuator][servo][desi
   o = {};
   o.search.sweep_pwm = 0.0;
   CHECK_THAT(design_wastegate_servo<double>(motor, o).error().message, Catch::Contains("sweep PWM"));
+  o = {};
+  o.seal_landed = 2 * o.seal_zone;
+  CHECK_THAT(design_wastegate_servo<double>(motor, o).error().message, Catch::Contains("landed distance"));
+  o = {};
+  o.soft_landing_speed = 0.0;
+  CHECK_THAT(design_wastegate_servo<double>(motor, o).error().message, Catch::Contains("soft-landing speed"));
 }
 
 TEST_CASE("the start-up search finds both end stops within 1 % of travel in under 5 s", "[actuator][servo][search]") {
@@ -188,7 +196,7 @@ TEST_CASE("under pulsating exhaust force the servo holds within 1 % while the va
     plant::ElectricActuator act(motor_params, electric_exhaust(rpm_), 11);
     act.set_position(0.3);
     auto srv = servo();
-    while (srv.mode() == ServoMode::searching) sim::run_servo(srv, act, [](double) { return 0.5; }, Ts, Ts);
+    sim::run_search(srv, act, Ts);
     sim::run_servo(srv, act, [](double) { return 0.45; }, 1.0, Ts);
     const auto tr = sim::run_servo(srv, act, [](double) { return 0.45; }, 4.0, Ts);
     double worst = 0;
@@ -227,9 +235,35 @@ TEST_CASE("under pulsating exhaust force the servo holds within 1 % while the va
   }
 }
 
+// The speed at which the valve meets a stop is a random variable under sensor noise and
+// pulsations (their phase at the landing): the criterion is on its mean over eight seeds. The
+// window is 2 s: with soft landing the valve creeps the last 2 % onto the seat, in about 0.6 s.
+TEST_CASE("soft landing cuts the mean speed at which the valve first meets either stop at least threefold",
+          "[actuator][servo][soft_landing]") {
+  for (auto [from, to] : {std::pair{0.0, 1.0}, std::pair{1.0, 0.0}}) {
+    double mean[2] = {0, 0};
+    long landed[2] = {0, 0};
+    for (int soft = 0; soft <= 1; ++soft) {
+      WastegateServoOptions o;
+      o.soft_landing = soft == 1;
+      for (std::uint32_t seed = 1; seed <= 8; ++seed) {
+        Rig rig(o, motor_params, seed);
+        rig.step(from, to, 2.0);
+        mean[soft] += rig.act.first_impact_speed() / 8;
+        landed[soft] += rig.act.impacts() > 0 ? 1 : 0;
+      }
+    }
+    std::printf("soft landing %.0f -> %.0f: first contact at %.3f travel/s (mean of 8), without %.3f (%.1f times)\n", from, to,
+                mean[1], mean[0], mean[0] / mean[1]);
+    CHECK(landed[1] == 8);  // it does reach the stop
+    CHECK(mean[0] >= 3 * mean[1]);
+  }
+}
+
 TEST_CASE("sealing presses only while commanded closed, and never beyond its hold limit", "[actuator][servo][sealing]") {
   WastegateServoOptions o;
   o.seal_max_hold = seconds(0.5);
+  o.seal_ramp = seconds(0.1);
   Rig rig(o);
   rig.search();
   rig.run([](double) { return 0.3; }, 0.5);
@@ -246,10 +280,13 @@ TEST_CASE("sealing presses only while commanded closed, and never beyond its hol
   CHECK(sealing > 0);
   CHECK(sealing <= 500);
   CHECK(backed_off > 0);
-  // pressing shut: while sealing, the valve sits in its seat (the contact spring compressed)
+  // pressing shut: once the seal PWM has ramped in, the valve sits in its seat
   double highest_while_sealing = -1;
-  for (std::size_t k = 150; k < tr.status.size(); ++k)  // after the landing
-    if (tr.status[k] & ServoStatus::sealing) highest_while_sealing = std::max(highest_while_sealing, tr.position[k]);
+  long sealed_for = 0;
+  for (std::size_t k = 0; k < tr.status.size(); ++k)
+    if ((tr.status[k] & ServoStatus::sealing) && ++sealed_for > 100)
+      highest_while_sealing = std::max(highest_while_sealing, tr.position[k]);
+  CHECK(highest_while_sealing > -1);
   CHECK(highest_while_sealing <= 1e-3);  // seated: the pulsations lift it by microns at most
   for (auto s : open_tr.status) CHECK_FALSE(s & (ServoStatus::sealing | ServoStatus::seal_backed_off));
   long again_sealing = 0;

@@ -77,6 +77,7 @@ class ElectricActuator {
       if (!was_in_contact && (x_ < 0.0 || x_ > 1.0)) {
         last_impact_speed_ = std::abs(v_before);
         max_impact_speed_ = std::max(max_impact_speed_, last_impact_speed_);
+        if (impacts_++ == 0) first_impact_speed_ = last_impact_speed_;
       }
     }
   }
@@ -93,7 +94,15 @@ class ElectricActuator {
   [[nodiscard]] double time() const noexcept { return t_; }
   /// The highest speed at which the valve has met a stop since construction or clear_impacts().
   [[nodiscard]] double max_impact_speed() const noexcept { return max_impact_speed_; }
-  void clear_impacts() noexcept { max_impact_speed_ = 0.0; }
+  /// The speed of the first contact since construction or clear_impacts(): the landing itself,
+  /// before any rebound or chatter at the seat.
+  [[nodiscard]] double first_impact_speed() const noexcept { return first_impact_speed_; }
+  /// How many times the valve has met a stop since construction or clear_impacts().
+  [[nodiscard]] long impacts() const noexcept { return impacts_; }
+  void clear_impacts() noexcept {
+    max_impact_speed_ = first_impact_speed_ = 0.0;
+    impacts_ = 0;
+  }
   [[nodiscard]] const ElectricActuatorParameters& parameters() const noexcept { return p_; }
   void set_position(double x) noexcept {
     x_ = x;
@@ -139,7 +148,8 @@ class ElectricActuator {
   std::normal_distribution<double> normal_{0.0, 1.0};
   std::deque<Delayed> inputs_;
   double x_ = 0.5, v_ = 0.0, t_ = 0.0, lo_ = 0.0, hi_ = 1.0;
-  double last_impact_speed_ = 0.0, max_impact_speed_ = 0.0;
+  double last_impact_speed_ = 0.0, max_impact_speed_ = 0.0, first_impact_speed_ = 0.0;
+  long impacts_ = 0;
 };
 
 }  // namespace spool::plant

@@ -23,7 +23,9 @@
 //   5. sealing: while the set point is the closed position (r <= `seal_setpoint`) and the
 //      valve is within `seal_zone` of it, `seal_pwm` extra presses it shut, for at most
 //      `seal_max_hold`; then it backs off until the set point leaves the closed position.
-//      The integrator is frozen while sealing.
+//      The integrator is frozen while sealing. With soft landing, sealing waits until the
+//      valve is within `seal_landed` of the seat and its PWM ramps in over `seal_ramp`: a
+//      full push from further out breaks the valve loose and drives it onto the seat.
 // PWM duty d = 0.5 + u in [0, 1], 0.5 idle; `motor_opens_with_positive_pwm` = false flips
 // the sign for a motor wired the other way. In a fault the output is `fault_duty`.
 #pragma once
@@ -77,6 +79,8 @@ struct WastegateServoOptions {
   double seal_setpoint = 0.005;         ///< a set point at or below this is "closed"
   double seal_zone = 0.02;              ///< travel
   double seal_pwm = 0.05;
+  double seal_landed = 0.004;           ///< travel: with soft landing, sealing waits until the valve is this close
+  units::Time<double> seal_ramp = units::seconds(0.5);  ///< with soft landing, the seal PWM ramps in over this
   units::Time<double> seal_max_hold = units::seconds(2.0);
   bool sealing = true;
   double fault_duty = 0.5;              ///< output in a fault: idle, no torque
@@ -120,7 +124,7 @@ class WastegateServo {
     T pwm_min, pwm_max, idle, polarity;
     T soft_speed, soft_decel, soft_lookahead, soft_pwm, soft_min_speed;
     bool soft_landing, sealing;
-    T seal_setpoint, seal_zone, seal_pwm;
+    T seal_setpoint, seal_zone, seal_pwm, seal_landed, seal_ramp_step;
     long seal_max_samples;
     T fault_duty;
     LowPassFilter<T> filter;
@@ -196,12 +200,13 @@ class WastegateServo {
       seal_backed_off_ = false;
     }
     bool seal = false;
-    if (c_.sealing && closed_request && !seal_backed_off_ && y_ <= c_.seal_zone) {
+    if (c_.sealing && closed_request && !seal_backed_off_ && y_ <= (c_.soft_landing ? c_.seal_landed : c_.seal_zone)) {
       if (++seal_count_ > c_.seal_max_samples) {
         seal_backed_off_ = true;
       } else {
         seal = true;
-        u = std::clamp(u - c_.seal_pwm, full_lo, full_hi);
+        const T share = c_.soft_landing ? std::min(T(1), static_cast<T>(seal_count_) * c_.seal_ramp_step) : T(1);
+        u = std::clamp(u - share * c_.seal_pwm, full_lo, full_hi);
         status |= ServoStatus::sealing;
       }
     }
@@ -243,7 +248,6 @@ class WastegateServo {
     raw_closed_ = raw_closed;
     inv_span_ = T(1) / (raw_open - raw_closed);
     mode_ = ServoMode::running;
-    primed_ = false;
   }
 
   [[nodiscard]] ServoMode mode() const noexcept { return mode_; }
@@ -295,6 +299,8 @@ template <std::floating_point T>
     return make_error(Errc::invalid_argument, fn + "the integrator limit and deadband must be >= 0");
   if (!(o.soft_landing_speed > 0) || !(o.soft_landing_deceleration > 0) || !(o.soft_landing_lookahead.value() >= 0))
     return make_error(Errc::invalid_argument, fn + "the soft-landing speed and deceleration must be positive, the lookahead >= 0");
+  if (!(o.seal_landed >= 0 && o.seal_landed <= o.seal_zone) || !(o.seal_ramp.value() >= 0))
+    return make_error(Errc::invalid_argument, fn + "the seal's landed distance must be in [0, seal_zone], its ramp time >= 0");
   if (!(o.soft_landing_pwm >= 0) || !(o.seal_pwm >= 0) || !(o.seal_max_hold.value() >= 0))
     return make_error(Errc::invalid_argument, fn + "the soft-landing PWM, the seal PWM and hold time >= 0");
   Eigen::MatrixXd A(2, 2), B(2, 1), H(1, 2), Q(2, 2), R(1, 1);
@@ -329,7 +335,8 @@ template <std::floating_point T>
       o.motor_opens_with_positive_pwm ? T(1) : T(-1), static_cast<T>(o.soft_landing_speed), static_cast<T>(o.soft_landing_deceleration),
       static_cast<T>(o.soft_landing_lookahead.value()), static_cast<T>(o.soft_landing_pwm),
       static_cast<T>(o.soft_landing_min_speed), o.soft_landing, o.sealing, static_cast<T>(o.seal_setpoint), static_cast<T>(o.seal_zone),
-      static_cast<T>(o.seal_pwm), static_cast<long>(std::floor(o.seal_max_hold.value() / ts)),
+      static_cast<T>(o.seal_pwm), static_cast<T>(o.seal_landed),
+      static_cast<T>(o.seal_ramp.value() > 0 ? ts / o.seal_ramp.value() : 1.0), static_cast<long>(std::floor(o.seal_max_hold.value() / ts)),
       static_cast<T>(std::clamp(o.fault_duty, o.pwm_min, o.pwm_max)), *filter, *search};
   return WastegateServo<T>(c);
 }

@@ -17,13 +17,12 @@ struct ServoTrace {
   std::vector<std::uint16_t> status;
 };
 
-/// Runs servo and actuator together for `duration` at the servo's sample time `ts`: each
-/// sample reads the sensor, steps the servo, and holds its duty over the next sample.
-template <class T>
-ServoTrace run_servo(WastegateServo<T>& servo, plant::ElectricActuator& actuator, const std::function<double(double)>& set_point,
-                     double duration, double ts) {
+namespace detail {
+/// One sample after another, for at most n samples or until `done()` holds after one.
+template <class T, class Done>
+ServoTrace run_servo_samples(WastegateServo<T>& servo, plant::ElectricActuator& actuator,
+                             const std::function<double(double)>& set_point, long n, double ts, Done done) {
   ServoTrace tr;
-  const auto n = static_cast<long>(std::lround(duration / ts));
   for (long k = 0; k < n; ++k) {
     const double t = actuator.time();
     const double raw = actuator.sensor();
@@ -39,8 +38,26 @@ ServoTrace run_servo(WastegateServo<T>& servo, plant::ElectricActuator& actuator
     tr.mode.push_back(out.mode);
     tr.status.push_back(out.status);
     actuator.step(static_cast<double>(out.duty), ts);
+    if (done()) break;
   }
   return tr;
+}
+}  // namespace detail
+
+/// Runs servo and actuator together for `duration` at the servo's sample time `ts`: each
+/// sample reads the sensor, steps the servo, and holds its duty over the next sample.
+template <class T>
+ServoTrace run_servo(WastegateServo<T>& servo, plant::ElectricActuator& actuator, const std::function<double(double)>& set_point,
+                     double duration, double ts) {
+  return detail::run_servo_samples(servo, actuator, set_point, std::lround(duration / ts), ts, [] { return false; });
+}
+
+/// Runs the start-up search until it ends (running or fault) or `timeout` has passed; its trace.
+template <class T>
+ServoTrace run_search(WastegateServo<T>& servo, plant::ElectricActuator& actuator, double ts, double timeout = 10.0) {
+  if (servo.mode() != ServoMode::searching) return {};
+  return detail::run_servo_samples(servo, actuator, [](double) { return 0.5; }, std::lround(timeout / ts), ts,
+                                   [&servo] { return servo.mode() != ServoMode::searching; });
 }
 
 /// The time the actuator takes from resting at one stop to touching the other at full PWM
