@@ -11,7 +11,10 @@
 // f_turb(sat(u_wg)) (Fig. 4.20). A non-finite input gives the open wastegate (the safe end).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <concepts>
+#include <cstddef>
 
 #include "spool/units.hpp"
 
@@ -51,5 +54,27 @@ concept Compensator = requires(const C& c, units::Ratio<typename C::scalar> u, u
   { c.inverse(w, op) } -> std::same_as<CompensatorInversion<typename C::scalar>>;
   { c.range(op) } -> std::same_as<CompensatorRange<typename C::scalar>>;
 };
+
+/// |f_turb^-1(N_t, op) - u| over a set of steady states, in fractions of the travel: the
+/// figure the speed loop sees of a compensator fit.
+struct PositionError {
+  double mean = 0, max = 0;
+};
+
+/// The position error of `c`'s inverse over `samples` (each with `position` and
+/// `turbo_speed`); `operating_point(sample)` gives its CompensatorInput.
+template <Compensator C, class Samples, class OperatingPoint>
+[[nodiscard]] PositionError position_error(const C& c, const Samples& samples, OperatingPoint operating_point) {
+  PositionError e;
+  std::size_t n = 0;
+  for (const auto& s : samples) {
+    const double d = std::abs(static_cast<double>(c.inverse(s.turbo_speed, operating_point(s)).position.value()) - s.position);
+    e.mean += d;
+    e.max = std::max(e.max, d);
+    ++n;
+  }
+  if (n > 0) e.mean /= static_cast<double>(n);
+  return e;
+}
 
 }  // namespace spool

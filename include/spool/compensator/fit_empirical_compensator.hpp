@@ -48,10 +48,6 @@ struct ConstantFlowFit {
   double a, b, c;
 };
 
-struct PositionError {
-  double mean = 0, max = 0;  ///< of |f^-1(N_t, m_a) - u|, in fractions of the travel
-};
-
 struct EmpiricalCompensatorFit {
   EmpiricalCompensatorParameters parameters;  ///< the result
   EmpiricalCompensatorParameters laws;        ///< after step 3, before the refinement
@@ -64,16 +60,10 @@ namespace detail {
 
 /// |f^-1(N, m) - u| of the run-time inverse over the samples.
 inline PositionError position_error(const EmpiricalCompensatorParameters& p, const std::vector<EmpiricalCompensatorSample>& s) {
-  const EmpiricalCompensator<double> comp(p);
-  PositionError e;
-  for (const auto& x : s) {
-    const CompensatorInput<double> op{x.air_flow, units::kg_per_s(0.0), units::kPa(100.0), units::kelvin(298.0)};
-    const double d = std::abs(comp.inverse(x.turbo_speed, op).position.value() - x.position);
-    e.mean += d;
-    e.max = std::max(e.max, d);
-  }
-  e.mean /= static_cast<double>(s.size());
-  return e;
+  // the empirical map depends on the air flow only
+  return spool::position_error(EmpiricalCompensator<double>(p), s, [](const EmpiricalCompensatorSample& x) {
+    return CompensatorInput<double>{x.air_flow, units::kg_per_s(0.0), units::kPa(100.0), units::kelvin(298.0)};
+  });
 }
 
 /// N = a e^(-b u) + c through (u_i, N_i): scan b, linear least squares for a and c, then LM.

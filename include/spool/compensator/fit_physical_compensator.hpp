@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "spool/compensator/fit_empirical_compensator.hpp"
+#include "spool/compensator/compensator.hpp"
 #include "spool/compensator/physical_compensator.hpp"
 #include "spool/expected.hpp"
 #include "spool/turbo/detail/least_squares.hpp"
@@ -153,12 +153,9 @@ template <std::size_t Degree = 1, class Turbine>
   fit.pressure_ratio = detail::relative_error(pi_mod, pi_dat);
   auto comp = design_physical_compensator<double>(p);
   if (!comp) return make_error(comp.error().code, fn + "the fitted parameters are not usable: " + comp.error().message);
-  for (const auto& s : samples) {
-    const CompensatorInput<double> op{s.air_flow, s.fuel_flow, s.ambient_pressure, s.ambient_temperature};
-    const double d = std::abs(comp->inverse(s.turbo_speed, op).position.value() - s.position);
-    fit.error.mean += d / static_cast<double>(samples.size());
-    fit.error.max = std::max(fit.error.max, d);
-  }
+  fit.error = position_error(*comp, samples, [](const PhysicalCompensatorSample& s) {
+    return CompensatorInput<double>{s.air_flow, s.fuel_flow, s.ambient_pressure, s.ambient_temperature};
+  });
   return fit;
 }
 

@@ -112,7 +112,7 @@ class PhysicalCompensator {
       const T a_open = wastegate_.effective_area(units::Ratio<T>::from_value(T(1))).value();
       if (!(area < a_open)) return T(1) + (area - a_open) / a_open;
       T lo = T(0), hi = T(1);
-      for (int i = 0; i < halvings; ++i) {
+      for (int i = 0; i < max_steps; ++i) {
         const T mid = T(0.5) * (lo + hi);
         (wastegate_.effective_area(units::Ratio<T>::from_value(mid)).value() < area ? lo : hi) = mid;
       }
@@ -124,7 +124,7 @@ class PhysicalCompensator {
   /// [0, N_max] by the Illinois variant of regula falsi. It keeps the root bracketed like
   /// bisection but converges superlinearly on this smooth, monotone chain; a step that would
   /// leave the bracket, or one from the end where g is infinite (N = 0), bisects instead.
-  /// It stops when the bracket is a few ulps wide, after at most `halvings` steps.
+  /// It stops when the bracket is a few ulps wide, after at most `max_steps` steps.
   [[nodiscard]] units::AngularVelocity<T> speed(units::Ratio<T> position, const CompensatorInput<T>& op) const noexcept {
     if (!valid(op)) return units::AngularVelocity<T>::from_value(T(0));
     const T u = std::isnan(position.value()) ? T(1) : std::clamp(position.value(), T(0), T(1));
@@ -134,7 +134,7 @@ class PhysicalCompensator {
     if (!(g_hi < T(0))) return units::AngularVelocity<T>::from_value(hi);
     int side = 0;
     T best = hi, g_best = -g_hi;  // the evaluated speed with the smallest |g|
-    for (int i = 0; i < halvings && hi - lo > T(4) * std::numeric_limits<T>::epsilon() * hi; ++i) {
+    for (int i = 0; i < max_steps && hi - lo > T(4) * std::numeric_limits<T>::epsilon() * hi; ++i) {
       T mid = std::isfinite(g_lo) ? hi - g_hi * (hi - lo) / (g_hi - g_lo) : T(0.5) * (lo + hi);
       if (!(mid > lo && mid < hi)) mid = T(0.5) * (lo + hi);
       const T g = unclamped_position(mid, e) - u;
@@ -175,7 +175,7 @@ class PhysicalCompensator {
   }
 
  private:
-  static constexpr int halvings = std::numeric_limits<T>::digits + 2;
+  static constexpr int max_steps = std::numeric_limits<T>::digits + 2;
 
   [[nodiscard]] static bool valid(const CompensatorInput<T>& op) noexcept {
     const T m = op.air_flow.value() + op.fuel_flow.value();
