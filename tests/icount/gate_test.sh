@@ -14,7 +14,9 @@ echo "--- 1. the committed budget passes"
 "$python" "$icount" check "$counts" "$budget" || fail "the gate fails on the committed budget"
 
 echo "--- 2. a budget lowered by 10 % on one case fails, naming that case"
-victim=$(grep -v '^#' "$budget" | head -n 1 | cut -f1)
+# (one awk, not grep | head: under pipefail, head closing the pipe early can fail the line)
+victim=$(awk -F'\t' '!/^#/ && NF { print $1; exit }' "$budget")
+[ -n "$victim" ] || fail "no case in $budget"
 awk -F'\t' -v OFS='\t' -v v="$victim" '$1 == v { $2 = $2 * 0.90 } { print }' "$budget" > "$work/lowered.tsv"
 if "$python" "$icount" check "$counts" "$work/lowered.tsv" 2> "$work/lowered.err"; then
   fail "the gate passed on a budget lowered by 10 % for '$victim'"
