@@ -218,9 +218,12 @@ Expected<Identified<Model>> search_delays(const std::vector<double>& y, int max_
       Eigen::MatrixXd A(2, 2), B(2, 1);
       A << -1 / t1, 0, 1 / t2, -1 / t2;
       B << p(0) / t1, 0;
-      const auto fg = zoh(A, B, units::seconds(ts)).value();
-      const Eigen::Matrix2d F = fg.F;
-      const Eigen::Vector2d G = fg.G;
+      const auto fg = zoh(A, B, units::seconds(ts));
+      // a trial point of the search with time constants beyond double range: a residual the
+      // search rejects, rather than a model
+      if (!fg) return std::vector<double>(y.size(), 1e30);
+      const Eigen::Matrix2d F = fg->F;
+      const Eigen::Vector2d G = fg->G;
       const Eigen::Vector2d x0(y[0] - p(3), y[0] - p(3));
       return detail::simulate<2>(F, G, 1, u, d, x0, p(3));
     };
