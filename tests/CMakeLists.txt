@@ -31,6 +31,8 @@ add_executable(spool_tests
   maps/table_test.cpp
   maps/map_reader_test.cpp
   sim/step_response_test.cpp
+  sim/rosenbrock_test.cpp
+  plant/engine_test.cpp
   detect/cusum_test.cpp
   spectral/spectrum_test.cpp
   ident/ident_test.cpp

@@ -1,0 +1,179 @@
+// The mean value engine model: its restrictions against closed forms, its compressor and
+// turbine against the published VEP4 formulas they were converted from, and its steady states
+// over 1500-5000 rpm and part to full load against the physics every steady state must obey.
+#include "spool/plant/engine/mean_value_engine.hpp"
+#include "spool/plant/engine/steady_state.hpp"
+#include "spool/plant/engine/engine_experiments.hpp"
+#include "spool/ident/process_models.hpp"
+
+#include "support/allocation_guard.hpp"
+#include "support/sequences.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+using namespace spool::plant;
+
+TEST_CASE("the compressible restriction's Psi is the closed form, linear near Pi = 1", "[plant][engine][restriction]") {
+  const CompressibleRestriction r{1.4, 287.0, 0.99};
+  // choked: Psi* = sqrt(gamma (2 / (gamma + 1))^((gamma + 1) / (gamma - 1))) = 0.68473 for gamma = 1.4
+  const double choked = std::sqrt(1.4 * std::pow(2.0 / 2.4, 2.4 / 0.4));
+  CHECK(r.psi(0.3) == Approx(choked).epsilon(1e-12));
+  CHECK(r.psi(0.5) == Approx(choked).epsilon(1e-12));  // 0.5 < 0.5283, the critical ratio
+  CHECK(choked == Approx(0.68473).epsilon(1e-5));
+  // Psi(0.8) = sqrt(7 (0.8^(10/7) - 0.8^(12/7)))
+  CHECK(r.psi(0.8) == Approx(std::sqrt(7.0 * (std::pow(0.8, 10.0 / 7.0) - std::pow(0.8, 12.0 / 7.0)))).epsilon(1e-12));
+  CHECK(r.psi(1.0) == 0.0);
+  CHECK(r.psi(0.995) == Approx(0.5 * r.psi(0.99)).epsilon(1e-12));
+  CHECK(r.mass_flow(1e-4, 2e5, 300.0, 1e5, 300.0) == Approx(2e5 / std::sqrt(287.0 * 300.0) * 1e-4 * choked).epsilon(1e-12));
+  CHECK(r.mass_flow(1e-4, 1e5, 300.0, 2e5, 300.0) == Approx(-r.mass_flow(1e-4, 2e5, 300.0, 1e5, 300.0)).epsilon(1e-12));
+  CHECK(std::isfinite(r.psi(std::nan(""))));
+}
+
+TEST_CASE("the incompressible restriction is sqrt(p dp / (H T)), linear below p_lin, antisymmetric", "[plant][engine][restriction]") {
+  const IncompressibleRestriction r{1.596e8, 1600.0};
+  CHECK(r.mass_flow(101300.0, 293.0, 96300.0) == Approx(std::sqrt(101300.0 * 5000.0 / (1.596e8 * 293.0))).epsilon(1e-12));
+  // continuous at p_lin
+  CHECK(r.mass_flow(101300.0, 293.0, 101300.0 - 1600.0) == Approx(r.mass_flow(101300.0, 293.0, 101300.0 - 1600.0 * (1 - 1e-12))).epsilon(1e-9));
+  CHECK(r.mass_flow(101300.0, 293.0, 100500.0) == Approx(std::sqrt(101300.0 / (1.596e8 * 293.0)) * 800.0 / 40.0).epsilon(1e-12));
+  CHECK(r.mass_flow(96300.0, 293.0, 101300.0) == Approx(-r.mass_flow(101300.0, 293.0, 96300.0)).epsilon(1e-12));
+  CHECK(r.mass_flow(1e5, 293.0, 1e5) == 0.0);
+}
+
+TEST_CASE("the engine's compressor and turbine are the published VEP4 formulas", "[plant][engine][vep4]") {
+  const MeanValueEngine eng;
+  EngineInput u;
+  u.engine_speed = 3000 * std::numbers::pi / 30;
+  for (double speed : {8000.0, 12000.0, 16000.0, 20000.0})
+    for (double pc : {110e3, 150e3, 200e3}) {
+      EngineState x = eng.initial_state(u, speed);
+      x[p_af] = 98e3;
+      x[p_c] = pc;
+      x[p_em] = 1.3 * pc;
+      x[p_t] = 108e3;
+      const auto s = eng.signals(x, u);
+      // the published compressor: U = w D / 2, Psi = 2 cp T (Pi^((g-1)/g) - 1) / U^2,
+      // Phi = sqrt(max(0, (1 - K1 Psi^2) / K2)), W = p U pi D^2 / (2 R T) Phi
+      const double D = 0.0394, T = u.ambient_temperature, U = speed * D / 2;
+      const double psi = 2 * 1005.2 * T * (std::pow(pc / 98e3, 0.4 / 1.4) - 1) / (U * U);
+      const double phi = std::sqrt(std::max(0.0, (1 - 0.31972 * psi * psi) / 18.1518));
+      const double w_c = 98e3 * U * std::numbers::pi * D * D / (2 * 287.2 * T) * phi;
+      CHECK(s.w_compressor == Approx(w_c).epsilon(1e-9).margin(1e-12));
+      // the published turbine, k1 per kPa: W = k1 p_em[kPa] sqrt(1 - Pi^k2) / sqrt(T_em), Pi = p_t / p_em
+      const double w_t = 0.015874 * x[p_em] / 1000 * std::sqrt(1 - std::pow(108e3 / x[p_em], 2.3411)) / std::sqrt(s.t_exhaust_manifold);
+      CHECK(s.w_turbine == Approx(w_t).epsilon(1e-9));
+    }
+}
+
+TEST_CASE("steady states from 1500 to 5000 rpm, part to full load, conserve mass and order the pressures",
+          "[plant][engine][steady]") {
+  const MeanValueEngine eng;
+  const auto& p = eng.parameters();
+  int points = 0;
+  for (double rpm : {1500.0, 2000.0, 3000.0, 4000.0, 5000.0})
+    for (double throttle : {15.0, 30.0, 60.0, 100.0})
+      for (double wastegate : {1.0, 0.3}) {
+        EngineInput u;
+        u.engine_speed = rpm * std::numbers::pi / 30;
+        u.throttle = throttle;
+        u.wastegate = wastegate;
+        const auto op = steady_state(eng, u);
+        INFO(rpm << " rpm, throttle " << throttle << " %, wastegate " << wastegate);
+        REQUIRE(op);
+        const auto& x = op->state;
+        const auto& s = op->signals;
+        ++points;
+        // mass: every junction of the air path balances within 0.1 %
+        const double w = s.w_cylinder_air;
+        CHECK(std::abs(s.w_air_filter - w) <= 1e-3 * w);
+        CHECK(std::abs(s.w_compressor - s.w_bypass - w) <= 1e-3 * w);
+        CHECK(std::abs(s.w_intercooler - w) <= 1e-3 * w);
+        CHECK(std::abs(s.w_throttle - w) <= 1e-3 * w);
+        CHECK(std::abs(s.w_turbine + s.w_wastegate - s.w_exhaust) <= 1e-3 * s.w_exhaust);
+        CHECK(std::abs(s.w_exhaust_system - s.w_exhaust) <= 1e-3 * s.w_exhaust);
+        CHECK(s.w_exhaust == Approx(w * (1 + 1 / p.stoichiometric_afr)).epsilon(1e-12));
+        // pressures: each restriction drops pressure in the direction of the flow
+        CHECK(x[p_af] < u.ambient_pressure);
+        CHECK(x[p_ic] < x[p_c]);
+        CHECK(x[p_im] < x[p_ic]);
+        CHECK(x[p_t] > u.ambient_pressure);
+        CHECK(x[p_em] > x[p_t]);
+        // the turbo below its speed limit, the compressor inside the VEP4 map's range
+        CHECK(x[w_tc] < p.turbo_speed_limit);
+        CHECK(s.compressor_ratio < 3.5885);
+        CHECK(s.w_compressor * std::sqrt(u.ambient_temperature / 298.0) / (x[p_af] / 101300.0) < 0.2085);
+        CHECK(x[w_tc] * 30 / std::numbers::pi * std::sqrt(298.0 / u.ambient_temperature) < 203718.0);
+        // plausible for a 2.0 L engine
+        CHECK(s.volumetric_efficiency > 0.6);
+        CHECK(s.volumetric_efficiency < 1.05);
+        CHECK(s.t_exhaust_manifold > 900.0);
+        CHECK(s.t_exhaust_manifold < 1300.0);
+        const double bmep = 4 * std::numbers::pi * s.torque / p.displacement;
+        CHECK(bmep < 25e5);
+        if (throttle >= 30.0) CHECK(s.torque > 0.0);
+      }
+  CHECK(points == 40);
+}
+
+// Table 5.1 measured T_t of about 0.35 s and T_p of about 0.08 s at 1.59 g/rev.
+TEST_CASE("at high load, wastegate to turbo speed takes 0.2-1.0 s and turbo speed to boost 0.03-0.2 s",
+          "[plant][engine][dynamics]") {
+  const MeanValueEngine eng;
+  for (double rpm : {2000.0, 3000.0, 4000.0})
+    for (double air : {1.2e-3, 1.6e-3}) {
+      EngineInput u;
+      u.engine_speed = rpm * std::numbers::pi / 30;
+      const auto wg = wastegate_for_air(eng, u, air);
+      INFO(rpm << " rpm, " << 1e3 * air << " g/rev");
+      REQUIRE(wg);
+      u.wastegate = *wg;
+      const double step = *wg > 0.05 ? -0.05 : 0.05;
+      const auto r = step_record(eng, u, [step](EngineInput& v) { v.wastegate += step; }, 1.0, 5.0);
+      REQUIRE(r);
+      const auto id = spool::identify_boost_dynamics(deviation(r->wastegate), deviation(r->turbo_speed),
+                                                     deviation(r->boost_pressure), spool::units::ms(10.0));
+      REQUIRE(id);
+      std::printf("engine at %.0f rpm, %.1f g/rev (wastegate %.3f): T_t %.3f s (fit %.1f %%), T_p %.3f s (fit %.1f %%)\n", rpm,
+                  1e3 * air, *wg, id->speed.model.T, id->speed.fit_percent, id->boost.model.T, id->boost.fit_percent);
+      CHECK(id->speed.model.T >= 0.2);
+      CHECK(id->speed.model.T <= 1.0);
+      CHECK(id->boost.model.T >= 0.03);
+      CHECK(id->boost.model.T <= 0.2);
+      CHECK(id->speed.fit_percent > 90.0);
+      CHECK(id->boost.fit_percent > 90.0);
+    }
+}
+
+TEST_CASE("the engine model's derivative is finite for any input and allocation-free", "[plant][engine][hostile]") {
+  const MeanValueEngine eng;
+  EngineInput u;
+  const EngineState x0 = eng.initial_state(u);
+  const auto hostile = spool::test::hostile_values<double>();
+  bool finite = true;
+  std::size_t counted = 0;
+  {
+    spool::test::AllocationGuard guard;
+    for (double v : hostile) {
+      for (int i = 0; i < engine_states; ++i) {
+        EngineState x = x0;
+        x[i] = v;
+        finite = finite && eng.derivative(x, u).allFinite();
+      }
+      EngineInput w = u;
+      w.throttle = v;
+      w.wastegate = v;
+      w.engine_speed = v;
+      w.lambda = v;
+      w.ambient_pressure = v;
+      w.ambient_temperature = v;
+      w.bypass = v;
+      finite = finite && eng.derivative(x0, w).allFinite();
+    }
+    counted = guard.allocations();
+  }
+  CHECK(finite);
+  CHECK(counted == 0);
+}

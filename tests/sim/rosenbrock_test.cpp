@@ -1,0 +1,78 @@
+// ROS2 against analytic solutions: its order on a nonlinear problem (with a fresh and with a
+// frozen Jacobian, since it is a W-method), and its damping of a stiff mode at steps far
+// beyond the explicit stability limit.
+#include "spool/sim/rosenbrock.hpp"
+
+#include "support/allocation_guard.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+using spool::sim::Ros2;
+
+namespace {
+// x' = -x^2, x(0) = 1: x(t) = 1 / (1 + t)
+double riccati_error(double h, int jacobian_interval) {
+  Ros2<1> ros(Eigen::Matrix<double, 1, 1>::Ones(), jacobian_interval);
+  Eigen::Matrix<double, 1, 1> x;
+  x << 1.0;
+  const auto f = [](const Eigen::Matrix<double, 1, 1>& s) -> Eigen::Matrix<double, 1, 1> { return -s.cwiseProduct(s); };
+  const int n = static_cast<int>(std::lround(1.0 / h));
+  for (int k = 0; k < n; ++k) ros.step(x, h, f);
+  return std::abs(x[0] - 0.5);
+}
+}  // namespace
+
+TEST_CASE("ROS2 is of order 2, with the Jacobian fresh at every step or frozen at the first", "[sim][rosenbrock]") {
+  for (int interval : {1, 1000000}) {
+    const double e1 = riccati_error(0.02, interval), e2 = riccati_error(0.01, interval), e3 = riccati_error(0.005, interval);
+    std::printf("ROS2 on x' = -x^2, Jacobian every %d steps: errors %.3e %.3e %.3e, ratios %.2f %.2f\n", interval, e1, e2, e3,
+                e1 / e2, e2 / e3);
+    CHECK(e1 / e2 == Approx(4.0).margin(0.4));
+    CHECK(e2 / e3 == Approx(4.0).margin(0.4));
+  }
+}
+
+TEST_CASE("ROS2 damps a stiff mode at 10 times its explicit stability limit and follows the slow one", "[sim][rosenbrock]") {
+  // A = V diag(-1, -1e4) V^-1, V = [1 1; 0 1]: x(t) = V diag(e^-t, e^-1e4t) V^-1 x0
+  Eigen::Matrix2d V, D, A;
+  V << 1, 1, 0, 1;
+  D << -1, 0, 0, -1e4;
+  A = V * D * V.inverse();
+  const Eigen::Vector2d x0(2.0, 1.0);  // V^-1 x0 = (1, 1): both modes
+  Ros2<2> ros(Eigen::Vector2d::Ones(), 5);
+  Eigen::Vector2d x = x0;
+  const auto f = [&A](const Eigen::Vector2d& s) -> Eigen::Vector2d { return A * s; };
+  const double h = 1e-3;  // h |lambda| = 10; explicit RK4 is stable only to 2.8
+  double worst = 0;
+  for (int k = 1; k <= 1000; ++k) {
+    ros.step(x, h, f);
+    const double t = k * h;
+    Eigen::Matrix2d E = Eigen::Matrix2d::Zero();
+    E(0, 0) = std::exp(-t);
+    E(1, 1) = std::exp(-1e4 * t);
+    const Eigen::Vector2d exact = V * E * V.inverse() * x0;
+    if (k >= 10) worst = std::max(worst, (x - exact).cwiseAbs().maxCoeff());  // after the fast mode's 10 steps
+  }
+  std::printf("ROS2, h |lambda_fast| = 10: largest error after 10 steps %.2e\n", worst);
+  CHECK(worst < 1e-6);
+  CHECK(std::abs(x[0] - std::exp(-1.0)) < 1e-6);
+}
+
+TEST_CASE("a ROS2 step allocates nothing", "[sim][rosenbrock][allocation]") {
+  Ros2<8> ros(Eigen::Matrix<double, 8, 1>::Ones(), 3);
+  Eigen::Matrix<double, 8, 1> x = Eigen::Matrix<double, 8, 1>::Ones();
+  Eigen::Matrix<double, 8, 8> A = -Eigen::Matrix<double, 8, 8>::Identity();
+  A(0, 7) = 0.5;
+  const auto f = [&A](const Eigen::Matrix<double, 8, 1>& s) -> Eigen::Matrix<double, 8, 1> { return A * s; };
+  ros.step(x, 1e-3, f);
+  std::size_t counted = 0;
+  {
+    spool::test::AllocationGuard guard;
+    for (int k = 0; k < 10; ++k) ros.step(x, 1e-3, f);
+    counted = guard.allocations();
+  }
+  CHECK(counted == 0);
+}
