@@ -1,7 +1,7 @@
 // Wastegate steps (-0.05) on the mean value engine model at high load (1.4 g of air per
 // revolution, with the throttle wide open and the wastegate set by bisection) and at part load
-// (throttle 30 %, wastegate 0.3), at 2000, 3000 and 4000 rpm. From each record, identify_boost_dynamics gives the time
-// constant from wastegate position to turbo speed (T_t) and from turbo speed to boost
+// (throttle 30 %, wastegate 0.3), at 2000, 3000 and 4000 rpm. From each record,
+// identify_boost_dynamics gives the time constant from wastegate position to turbo speed (T_t) and from turbo speed to boost
 // pressure (T_p), as in Table 5.1 (the thesis measured about 0.35 s and 0.08 s).
 // Writes engine_steps.csv (the 3000 rpm high-load record) and a plot.
 //
@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
       const double air = steady_state(engine, u).value().signals.air_per_rev;
       const auto r = step_record(engine, u, [](EngineInput& v) { v.wastegate -= 0.05; }, 1.0, 5.0).value();
       const auto id = spool::identify_boost_dynamics(deviation(r.wastegate), deviation(r.turbo_speed),
-                                                     deviation(r.boost_pressure), spool::units::ms(10.0));
+                                                     deviation(r.boost_pressure), spool::units::ms(10.0),
+                                                     2);  // delays of 0-2 samples: the model has no transport delay
       if (!id) {
         std::printf("%5.0f %-6s %s\n", rpm, high ? "high" : "part", id.error().message.c_str());
         return 1;

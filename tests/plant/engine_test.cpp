@@ -5,6 +5,7 @@
 #include "spool/plant/engine/steady_state.hpp"
 #include "spool/plant/engine/engine_experiments.hpp"
 #include "spool/ident/process_models.hpp"
+#include "spool/plant/engine/validation_bench.hpp"
 
 #include "support/allocation_guard.hpp"
 #include "support/sequences.hpp"
@@ -14,11 +15,12 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <tuple>
 
 using namespace spool::plant;
 
 TEST_CASE("the compressible restriction's Psi is the closed form, linear near Pi = 1", "[plant][engine][restriction]") {
-  const CompressibleRestriction r{1.4, 287.0, 0.99};
+  const CompressibleRestriction r(1.4, 287.0, 0.99);
   // choked: Psi* = sqrt(gamma (2 / (gamma + 1))^((gamma + 1) / (gamma - 1))) = 0.68473 for gamma = 1.4
   const double choked = std::sqrt(1.4 * std::pow(2.0 / 2.4, 2.4 / 0.4));
   CHECK(r.psi(0.3) == Approx(choked).epsilon(1e-12));
@@ -134,7 +136,8 @@ TEST_CASE("at high load, wastegate to turbo speed takes 0.2-1.0 s and turbo spee
       const auto r = step_record(eng, u, [step](EngineInput& v) { v.wastegate += step; }, 1.0, 5.0);
       REQUIRE(r);
       const auto id = spool::identify_boost_dynamics(deviation(r->wastegate), deviation(r->turbo_speed),
-                                                     deviation(r->boost_pressure), spool::units::ms(10.0));
+                                                     deviation(r->boost_pressure), spool::units::ms(10.0),
+                                                     2);  // delays of 0-2 samples: the model has no transport delay
       REQUIRE(id);
       std::printf("engine at %.0f rpm, %.1f g/rev (wastegate %.3f): T_t %.3f s (fit %.1f %%), T_p %.3f s (fit %.1f %%)\n", rpm,
                   1e3 * air, *wg, id->speed.model.T, id->speed.fit_percent, id->boost.model.T, id->boost.fit_percent);
@@ -176,4 +179,30 @@ TEST_CASE("the engine model's derivative is finite for any input and allocation-
   }
   CHECK(finite);
   CHECK(counted == 0);
+}
+
+// Section 3.3: from an operating point's air flow and turbo speed alone, the bench must find
+// the wastegate that gives them (the throttle is nearly without effect near wide open, so it
+// is not asked to match there).
+TEST_CASE("the validation bench holds a measured air flow and turbo speed and finds the wastegate behind them",
+          "[plant][engine][bench]") {
+  const MeanValueEngine eng;
+  for (auto [rpm, throttle, wastegate] : {std::tuple{3000.0, 100.0, 0.3}, {4000.0, 60.0, 0.3}, {4000.0, 100.0, 0.4}, {2000.0, 100.0, 0.15}}) {
+    EngineInput u;
+    u.engine_speed = rpm * std::numbers::pi / 30;
+    u.throttle = throttle;
+    u.wastegate = wastegate;
+    const auto op = steady_state(eng, u);
+    REQUIRE(op);
+    const double w = op->signals.w_compressor, n = op->state[w_tc];
+    u.throttle = 50.0;  // the bench starts elsewhere: half throttle, wastegate open
+    const auto bench = run_validation_bench(eng, u, w, n, 20.0);
+    REQUIRE(bench);
+    std::printf("bench at %.0f rpm: holds %.4f kg/s and %.0f rad/s with throttle %.1f %% and wastegate %.3f (the point's: %.0f %%, %.3f)\n",
+                rpm, bench->air_flow, bench->turbo_speed, bench->throttle, bench->wastegate, throttle, wastegate);
+    CHECK(bench->air_flow == Approx(w).epsilon(0.01));
+    CHECK(bench->turbo_speed == Approx(n).epsilon(0.01));
+    CHECK(bench->wastegate == Approx(wastegate).margin(0.01));
+  }
+  CHECK_FALSE(run_validation_bench(eng, EngineInput{}, -1.0, 1000.0, 1.0));
 }

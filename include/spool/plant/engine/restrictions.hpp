@@ -34,21 +34,21 @@ struct IncompressibleRestriction {
   }
 };
 
-struct CompressibleRestriction {
-  double gamma = 1.4;
-  double R = 287.0;       ///< J/(kg K)
-  double pi_lin = 0.99;   ///< above this pressure ratio Psi is linear to 0 at Pi = 1
+class CompressibleRestriction {
+ public:
+  /// gamma, R in J/(kg K), and the pressure ratio above which Psi is linear to 0 at Pi = 1.
+  CompressibleRestriction(double gamma = 1.4, double R = 287.0, double pi_lin = 0.99) noexcept
+      : gamma_(gamma),
+        R_(R),
+        pi_lin_(pi_lin),
+        critical_(std::pow(2.0 / (gamma + 1.0), gamma / (gamma - 1.0))),
+        psi_lin_(exact(std::max(pi_lin, critical_))) {}
 
   /// Psi(Pi) for Pi = p_down / p_up in [0, 1].
   [[nodiscard]] double psi(double pi) const noexcept {
-    const double crit = std::pow(2.0 / (gamma + 1.0), gamma / (gamma - 1.0));
-    const auto exact = [this](double x) {
-      const double v = 2.0 * gamma / (gamma - 1.0) * (std::pow(x, 2.0 / gamma) - std::pow(x, (gamma + 1.0) / gamma));
-      return std::sqrt(std::max(v, 0.0));
-    };
-    const double x = std::isnan(pi) ? 1.0 : std::clamp(pi, crit, 1.0);
-    if (x <= pi_lin) return exact(x);
-    return exact(pi_lin) * (1.0 - x) / (1.0 - pi_lin);
+    const double x = std::isnan(pi) ? 1.0 : std::clamp(pi, critical_, 1.0);
+    if (x <= pi_lin_) return exact(x);
+    return psi_lin_ * (1.0 - x) / (1.0 - pi_lin_);
   }
 
   /// Flow from p_up to p_down through the effective area `area` (m^2); negative for reverse flow.
@@ -56,11 +56,21 @@ struct CompressibleRestriction {
     if (!(area > 0) || !std::isfinite(area)) return 0.0;
     if (p_up >= p_down) {
       if (!(p_up > 0) || !(t_up > 0)) return 0.0;
-      return p_up / std::sqrt(R * t_up) * area * psi(p_down / p_up);
+      return p_up / std::sqrt(R_ * t_up) * area * psi(p_down / p_up);
     }
     if (!(p_down > 0) || !(t_down > 0)) return 0.0;
-    return -p_down / std::sqrt(R * t_down) * area * psi(p_up / p_down);
+    return -p_down / std::sqrt(R_ * t_down) * area * psi(p_up / p_down);
   }
+
+ private:
+  // 2 g/(g-1) (x^(2/g) - x^((g+1)/g)) = 2 g/(g-1) y (y - x) with y = x^(1/g): one pow, not two
+  [[nodiscard]] double exact(double x) const noexcept {
+    const double y = std::pow(x, 1.0 / gamma_);
+    const double v = 2.0 * gamma_ / (gamma_ - 1.0) * y * (y - x);
+    return std::sqrt(std::max(v, 0.0));
+  }
+
+  double gamma_, R_, pi_lin_, critical_, psi_lin_;  // the last two: constants of Psi, computed once
 };
 
 }  // namespace spool::plant
