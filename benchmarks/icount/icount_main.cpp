@@ -410,8 +410,12 @@ void all_cases(const std::string& scalar_name) {
 
 }  // namespace
 
+void engine_cases();  // engine_case.cpp: its own translation unit, so that the engine model's
+                      // instantiations do not change what the compiler inlines in the cases here
+
 int main() {
   all_cases<float>("float");
   all_cases<double>("double");
+  engine_cases();
   return 0;
 }
