@@ -124,7 +124,8 @@ class WastegateServo {
     T pwm_min, pwm_max, idle, polarity;
     T soft_speed, soft_decel, soft_lookahead, soft_pwm, soft_min_speed;
     bool soft_landing, sealing;
-    T seal_setpoint, seal_zone, seal_pwm, seal_landed, seal_ramp_step;
+    T seal_setpoint, seal_start;  ///< sealing starts within seal_start of the seat (seal_landed with soft landing)
+    T seal_pwm, seal_ramp_step;   ///< the push builds up by seal_ramp_step of seal_pwm per sample (1 without soft landing)
     long seal_max_samples;
     T fault_duty;
     LowPassFilter<T> filter;
@@ -200,12 +201,12 @@ class WastegateServo {
       seal_backed_off_ = false;
     }
     bool seal = false;
-    if (c_.sealing && closed_request && !seal_backed_off_ && y_ <= (c_.soft_landing ? c_.seal_landed : c_.seal_zone)) {
+    if (c_.sealing && closed_request && !seal_backed_off_ && y_ <= c_.seal_start) {
       if (++seal_count_ > c_.seal_max_samples) {
         seal_backed_off_ = true;
       } else {
         seal = true;
-        const T share = c_.soft_landing ? std::min(T(1), static_cast<T>(seal_count_) * c_.seal_ramp_step) : T(1);
+        const T share = std::min(T(1), static_cast<T>(seal_count_) * c_.seal_ramp_step);
         u = std::clamp(u - share * c_.seal_pwm, full_lo, full_hi);
         status |= ServoStatus::sealing;
       }
@@ -334,9 +335,9 @@ template <std::floating_point T>
       static_cast<T>(o.integrator_zone), static_cast<T>(o.pwm_min), static_cast<T>(o.pwm_max), static_cast<T>(o.pwm_idle),
       o.motor_opens_with_positive_pwm ? T(1) : T(-1), static_cast<T>(o.soft_landing_speed), static_cast<T>(o.soft_landing_deceleration),
       static_cast<T>(o.soft_landing_lookahead.value()), static_cast<T>(o.soft_landing_pwm),
-      static_cast<T>(o.soft_landing_min_speed), o.soft_landing, o.sealing, static_cast<T>(o.seal_setpoint), static_cast<T>(o.seal_zone),
-      static_cast<T>(o.seal_pwm), static_cast<T>(o.seal_landed),
-      static_cast<T>(o.seal_ramp.value() > 0 ? ts / o.seal_ramp.value() : 1.0), static_cast<long>(std::floor(o.seal_max_hold.value() / ts)),
+      static_cast<T>(o.soft_landing_min_speed), o.soft_landing, o.sealing, static_cast<T>(o.seal_setpoint),
+      static_cast<T>(o.soft_landing ? o.seal_landed : o.seal_zone), static_cast<T>(o.seal_pwm),
+      static_cast<T>(o.soft_landing && o.seal_ramp.value() > 0 ? ts / o.seal_ramp.value() : 1.0), static_cast<long>(std::floor(o.seal_max_hold.value() / ts)),
       static_cast<T>(std::clamp(o.fault_duty, o.pwm_min, o.pwm_max)), *filter, *search};
   return WastegateServo<T>(c);
 }
