@@ -81,8 +81,34 @@ class MeanValueEngine {
     return x;
   }
 
-  [[nodiscard]] EngineSignals signals(const EngineState& x, const EngineInput& in) const noexcept {
+  [[nodiscard]] EngineSignals signals(const EngineState& x, const EngineInput& in) const noexcept { return signals(x, inputs(in)); }
+
+  [[nodiscard]] EngineState derivative(const EngineState& x, const EngineInput& in) const noexcept {
     const Inputs u = inputs(in);
+    const EngineSignals s = signals(x, u);
+    const double w = std::isfinite(x[w_tc]) ? std::clamp(x[w_tc], 0.0, 1e5) : 0.0;
+    EngineState d;
+    d[p_af] = p_.air_R * u.t_amb / p_.v_air_filter * (s.w_air_filter - s.w_compressor + s.w_bypass);
+    d[p_c] = p_.air_R * s.t_compressor / p_.v_compressor * (s.w_compressor - s.w_bypass - s.w_intercooler);
+    d[p_ic] = p_.air_R * s.t_intercooler / p_.v_intercooler * (s.w_intercooler - s.w_throttle);
+    d[p_im] = p_.air_R * s.t_intake / p_.v_intake * (s.w_throttle - s.w_cylinder_air);
+    d[p_em] = p_.exhaust_R * s.t_exhaust_manifold / p_.v_exhaust_manifold * (s.w_exhaust - s.w_turbine - s.w_wastegate);
+    d[p_t] = p_.exhaust_R * s.t_turbine_out / p_.v_exhaust_system * (s.w_turbine + s.w_wastegate - s.w_exhaust_system);
+    d[w_tc] = (s.turbine_power - s.compressor_power) / (p_.turbo_inertia * std::max(w, p_.turbo_min_speed)) -
+              p_.turbo_friction * w / p_.turbo_inertia;
+    // (the opening stays in [0, 100] from any start inside; the limits keep a wild state finite)
+    const double alpha = std::isfinite(x[throttle_opening]) ? std::clamp(x[throttle_opening], -100.0, 200.0) : 0.0;
+    d[throttle_opening] = (u.throttle - alpha) / p_.throttle_time_constant;
+    return d;
+  }
+
+ private:
+  struct Inputs {
+    double throttle, wastegate, bypass, w_e, lambda, p_amb, t_amb;
+  };
+
+  // the algebraic part, on inputs already cleaned (signals() and derivative() clean them once)
+  [[nodiscard]] EngineSignals signals(const EngineState& x, const Inputs& u) const noexcept {
     EngineSignals s{};
     const double pa = u.p_amb, ta = u.t_amb;
     const double paf = pressure(x[p_af]), pc = pressure(x[p_c]), pic = pressure(x[p_ic]), pim = pressure(x[p_im]);
@@ -149,29 +175,6 @@ class MeanValueEngine {
     return s;
   }
 
-  [[nodiscard]] EngineState derivative(const EngineState& x, const EngineInput& in) const noexcept {
-    const EngineSignals s = signals(x, in);
-    const Inputs u = inputs(in);
-    const double w = std::isfinite(x[w_tc]) ? std::clamp(x[w_tc], 0.0, 1e5) : 0.0;
-    EngineState d;
-    d[p_af] = p_.air_R * u.t_amb / p_.v_air_filter * (s.w_air_filter - s.w_compressor + s.w_bypass);
-    d[p_c] = p_.air_R * s.t_compressor / p_.v_compressor * (s.w_compressor - s.w_bypass - s.w_intercooler);
-    d[p_ic] = p_.air_R * s.t_intercooler / p_.v_intercooler * (s.w_intercooler - s.w_throttle);
-    d[p_im] = p_.air_R * s.t_intake / p_.v_intake * (s.w_throttle - s.w_cylinder_air);
-    d[p_em] = p_.exhaust_R * s.t_exhaust_manifold / p_.v_exhaust_manifold * (s.w_exhaust - s.w_turbine - s.w_wastegate);
-    d[p_t] = p_.exhaust_R * s.t_turbine_out / p_.v_exhaust_system * (s.w_turbine + s.w_wastegate - s.w_exhaust_system);
-    d[w_tc] = (s.turbine_power - s.compressor_power) / (p_.turbo_inertia * std::max(w, p_.turbo_min_speed)) -
-              p_.turbo_friction * w / p_.turbo_inertia;
-    // (the opening stays in [0, 100] from any start inside; the limits keep a wild state finite)
-    const double alpha = std::isfinite(x[throttle_opening]) ? std::clamp(x[throttle_opening], -100.0, 200.0) : 0.0;
-    d[throttle_opening] = (u.throttle - alpha) / p_.throttle_time_constant;
-    return d;
-  }
-
- private:
-  struct Inputs {
-    double throttle, wastegate, bypass, w_e, lambda, p_amb, t_amb;
-  };
   /// Non-finite inputs fall back to safe values; each input is limited to its range.
   [[nodiscard]] static double clean(double v, double fallback, double lo, double hi) noexcept {
     return std::isfinite(v) ? std::clamp(v, lo, hi) : fallback;
