@@ -32,7 +32,10 @@ add_executable(spool_tests
   maps/map_reader_test.cpp
   sim/step_response_test.cpp
   sim/rosenbrock_test.cpp
+  sim/closed_loop_test.cpp
   plant/engine_test.cpp
+  plant/sensor_test.cpp
+  plant/turbocharged_engine_test.cpp
   detect/cusum_test.cpp
   spectral/spectrum_test.cpp
   ident/ident_test.cpp

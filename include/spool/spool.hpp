@@ -52,6 +52,21 @@
 
 #include "spool/plant/electric_actuator.hpp"
 #include "spool/plant/exhaust_pulsation.hpp"
+#include "spool/plant/sensor.hpp"
 #include "spool/plant/vacuum_actuator.hpp"
+#include "spool/plant/engine/drive_cycle.hpp"
+#include "spool/plant/engine/engine_experiments.hpp"
+#include "spool/plant/engine/engine_parameters.hpp"
+#include "spool/plant/engine/engine_simulator.hpp"
+#include "spool/plant/engine/mean_value_engine.hpp"
+#include "spool/plant/engine/restrictions.hpp"
+#include "spool/plant/engine/steady_state.hpp"
+#include "spool/plant/engine/turbocharged_engine.hpp"
+#include "spool/plant/engine/validation_bench.hpp"
+// (spool/plant/engine/reference_engine.hpp, the reference integrator, brings in Boost.Odeint:
+// include it where it is needed)
+#include "spool/sim/closed_loop.hpp"
+#include "spool/sim/rosenbrock.hpp"
 #include "spool/sim/servo_loop.hpp"
 #include "spool/sim/step_response.hpp"
+#include "spool/sim/turbo_speed_loop.hpp"

@@ -22,11 +22,12 @@ struct ExhaustPulsation {
   std::array<double, 3> amplitudes{0.15, 0.25, 0.8};    ///< a_i, relative to the mean
   std::array<double, 3> phases{0.0, 1.1, 2.3};          ///< rad
 
-  [[nodiscard]] double force(double t) const noexcept {
-    const double rps = engine_speed_rpm / 60.0;
+  /// f at time t, the engine speed constant since t = 0.
+  [[nodiscard]] double force(double t) const noexcept { return force_at_angle(engine_speed_rpm * std::numbers::pi / 30.0 * t); }
+  /// f at the crank angle `theta` (rad, counted from t = 0): order i is sin(order_i theta + phase_i).
+  [[nodiscard]] double force_at_angle(double theta) const noexcept {
     double s = 1.0;
-    for (std::size_t i = 0; i < orders.size(); ++i)
-      s += amplitudes[i] * std::sin(2.0 * std::numbers::pi * orders[i] * rps * t + phases[i]);
+    for (std::size_t i = 0; i < orders.size(); ++i) s += amplitudes[i] * std::sin(orders[i] * theta + phases[i]);
     return mean * s;
   }
 };

@@ -58,10 +58,25 @@ struct BasicEllipseCompressor {
     if (!(wv > T(0)) || !std::isfinite(wv) || !(p_bc.value() > T(0)) || !(t_bc.value() > T(0)))
       return units::MassFlow<T>::from_value(T(0));
     const T pi = std::max(detail::finite_or(pressure_ratio, T(1)), T(1));
-    const T psi = head_parameter(pi, t_bc, w, diameter, gas);
+    return flow(p_bc.value(), t_bc.value(), wv, std::pow(pi, gas.isentropic_exponent()) - T(1));
+  }
+  /// The same from the isentropic temperature rise Pi^((gamma-1)/gamma) - 1 (of (3.6)), for a
+  /// caller that has it already.
+  [[nodiscard]] units::MassFlow<T> mass_flow_at_rise(units::Pressure<T> p_bc, units::Temperature<T> t_bc,
+                                                     units::AngularVelocity<T> w, T isentropic_rise) const noexcept {
+    const T wv = w.value();
+    if (!(wv > T(0)) || !std::isfinite(wv) || !(p_bc.value() > T(0)) || !(t_bc.value() > T(0)))
+      return units::MassFlow<T>::from_value(T(0));
+    return flow(p_bc.value(), t_bc.value(), wv, std::max(detail::finite_or(isentropic_rise, T(0)), T(0)));
+  }
+
+ private:
+  // (3.7), (3.10), (3.11) on checked inputs
+  [[nodiscard]] units::MassFlow<T> flow(T p, T t, T wv, T rise) const noexcept {
     const T n = wv / (T(2) * std::numbers::pi_v<T>);
     const T d = diameter.value();
-    const T m = n * d * d * d * p_bc.value() / (gas.R.value() * t_bc.value()) * flow_parameter_at(psi);
+    const T psi = gas.cp().value() * t * rise / (n * n * d * d);
+    const T m = n * d * d * d * p / (gas.R.value() * t) * flow_parameter_at(psi);
     return units::MassFlow<T>::from_value(detail::finite_or(m, T(0)));
   }
 };

@@ -54,6 +54,12 @@ struct SquareRootTurbine {
     const T v = k0 * std::sqrt(std::max(T(1) - std::pow(pi, -k1), T(0)));
     return std::max(detail::finite_or(v, T(0)), T(0));
   }
+  /// The same from ln(Pi_t), for a caller that shares the logarithm with other models.
+  [[nodiscard]] T tfp_from_log(T log_pressure_ratio) const noexcept {
+    const T l = std::max(detail::finite_or(log_pressure_ratio, T(0)), T(0));
+    const T v = k0 * std::sqrt(std::max(-std::expm1(-k1 * l), T(0)));
+    return std::max(detail::finite_or(v, T(0)), T(0));
+  }
 };
 
 /// Mass flow through a turbine from its TFP model (3.22): m = TFP p_em / sqrt(T_em).
@@ -66,6 +72,14 @@ template <std::floating_point T, class Model>
   const T tfp = model.tfp(p_em.value() / p_t.value(), turbine_speed_parameter(w, t_em));
   const T m = tfp * p_em.value() / std::sqrt(t_em.value());
   return units::MassFlow<T>::from_value(std::max(detail::finite_or(m, T(0)), T(0)));
+}
+
+/// Isentropic expansion head per kelvin of inlet temperature, c_p (1 - Pi_t^(-(gamma-1)/gamma)),
+/// from ln(Pi_t) (Pi_t below 1 counts as 1): the term (3.32) and (3.33)-(3.37) share.
+template <std::floating_point T>
+[[nodiscard]] inline T expansion_head_per_kelvin_from_log(T log_pressure_ratio, const Gas<T>& gas) noexcept {
+  const T l = std::max(detail::finite_or(log_pressure_ratio, T(0)), T(0));
+  return -gas.cp().value() * std::expm1(-gas.isentropic_exponent() * l);
 }
 
 namespace detail {
@@ -85,11 +99,17 @@ struct BsrTurbineEfficiency {
   Gas<T> gas = exhaust<T>();
 
   [[nodiscard]] T bsr(T pressure_ratio, T tsp) const noexcept {
-    const T h = detail::expansion_head_per_kelvin(pressure_ratio, gas);
-    return h > T(0) ? detail::finite_or(tsp, T(0)) * radius.value() / std::sqrt(T(2) * h) : T(0);
+    return bsr_from_head(detail::expansion_head_per_kelvin(pressure_ratio, gas), tsp);
   }
-  [[nodiscard]] T efficiency_at(T pressure_ratio, T tsp) const noexcept {
-    const T x = (bsr(pressure_ratio, tsp) - optimal_bsr) / optimal_bsr;
+  [[nodiscard]] T efficiency_at(T pressure_ratio, T tsp) const noexcept { return efficiency_at_bsr(bsr(pressure_ratio, tsp)); }
+
+  /// (3.33) from the head of expansion_head_per_kelvin_from_log().
+  [[nodiscard]] T bsr_from_head(T head_per_kelvin, T tsp) const noexcept {
+    return head_per_kelvin > T(0) ? detail::finite_or(tsp, T(0)) * radius.value() / std::sqrt(T(2) * head_per_kelvin) : T(0);
+  }
+  /// (3.34) at a blade speed ratio.
+  [[nodiscard]] T efficiency_at_bsr(T blade_speed_ratio) const noexcept {
+    const T x = (blade_speed_ratio - optimal_bsr) / optimal_bsr;
     const T eta = max_efficiency * (T(1) - x * x);
     return std::clamp(detail::finite_or(eta, min_efficiency), min_efficiency, T(1));
   }

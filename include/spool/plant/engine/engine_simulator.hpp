@@ -17,25 +17,60 @@ class EngineSimulator {
   explicit EngineSimulator(const MeanValueEngine& engine, double step = 1e-3, int jacobian_interval = 10) noexcept
       : engine_(engine), ros_(engine_state_scale(), jacobian_interval), h_(step) {
     x_ = engine_.initial_state(u_);
+    prepared_ = engine_.prepare(u_);
   }
 
   void set_state(const EngineState& x) noexcept {
     x_ = x;
     ros_.refresh();
   }
+  /// Restarts the clock (time() is 0 from now on).
+  void reset_time() noexcept { t_ = 0.0; }
+  /// Holds `u` from now on without advancing (the next step uses a fresh Jacobian).
+  void set_input(const EngineInput& u) noexcept {
+    u_ = u;
+    prepared_ = engine_.prepare(u);
+    ros_.refresh();
+  }
   /// Advances by `duration` (a whole number of steps, at least one) with `u` held.
   void advance(const EngineInput& u, double duration) noexcept {
     if (changed(u)) ros_.refresh();
     u_ = u;
-    const auto f = [this](const EngineState& s) { return engine_.derivative(s, u_); };
+    prepared_ = engine_.prepare(u);
+    const auto f = [this](const EngineState& s) { return engine_.derivative(s, prepared_); };
     const long n = std::max(1L, std::lround(duration / h_));
     for (long k = 0; k < n; ++k) ros_.step(x_, h_, f);
     t_ += static_cast<double>(n) * h_;
   }
 
+  /// One step of length `step()` with the wastegate moving linearly from `wastegate_from` to
+  /// the position in `to` over it (first-order hold: a valve that moves during the step), the
+  /// rest of `to` held.
+  void advance_linear(double wastegate_from, const EngineInput& to) noexcept {
+    if (changed(to)) ros_.refresh();
+    u_ = to;
+    prepared_ = engine_.prepare(to);
+    const MeanValueEngine::PreparedInput start = engine_.with_wastegate(prepared_, wastegate_from);
+    // f_t = df/du du/dt for the valve's motion, with df/du by a difference quotient taken
+    // whenever the Jacobian is refreshed
+    if (ros_.refresh_due()) {
+      MeanValueEngine::PreparedInput moved = start;
+      const double du = 1e-4 * engine_.parameters().wastegate_area;
+      moved.wastegate_area += du;
+      df_dwastegate_ = (engine_.derivative(x_, moved) - engine_.derivative(x_, start)) / du;
+    }
+    const EngineState f_t = df_dwastegate_ * ((prepared_.wastegate_area - start.wastegate_area) / h_);
+    ros_.step(
+        x_, h_, [&](const EngineState& s) { return engine_.derivative(s, start); },
+        [this](const EngineState& s) { return engine_.derivative(s, prepared_); }, f_t);
+    t_ += h_;
+  }
+
   [[nodiscard]] const EngineState& state() const noexcept { return x_; }
   [[nodiscard]] EngineSignals signals() const noexcept { return engine_.signals(x_, u_); }
   [[nodiscard]] double time() const noexcept { return t_; }
+  /// The input of the last advance(), as the model uses it (limited, with its derived terms).
+  [[nodiscard]] const MeanValueEngine::PreparedInput& prepared_input() const noexcept { return prepared_; }
   [[nodiscard]] double step() const noexcept { return h_; }
   [[nodiscard]] const MeanValueEngine& engine() const noexcept { return engine_; }
 
@@ -50,7 +85,9 @@ class EngineSimulator {
   double h_;
   double t_ = 0.0;
   EngineInput u_{};
+  MeanValueEngine::PreparedInput prepared_{};
   EngineState x_;
+  EngineState df_dwastegate_ = EngineState::Zero();  // per m^2 of wastegate area
 };
 
 }  // namespace spool::plant

@@ -81,11 +81,51 @@ class MeanValueEngine {
     return x;
   }
 
-  [[nodiscard]] EngineSignals signals(const EngineState& x, const EngineInput& in) const noexcept { return signals(x, inputs(in)); }
+  /// The inputs limited to their ranges (non-finite ones replaced by safe values), with the
+  /// terms that depend on them alone: what derivative() needs, computed once per input.
+  struct PreparedInput {
+    double throttle, wastegate_area, bypass_area, w_e, lambda, p_amb, t_amb;
+  };
+  [[nodiscard]] PreparedInput prepare(const EngineInput& u) const noexcept {
+    return {clean(u.throttle, 0.0, 0.0, 100.0),
+            p_.wastegate_area * clean(u.wastegate, 1.0, 0.0, 1.0),
+            p_.bypass_area * clean(u.bypass, 0.0, 0.0, 1.0),
+            clean(u.engine_speed, 0.0, 0.0, 1500.0),
+            clean(u.lambda, 1.0, 0.5, 2.0),
+            clean(u.ambient_pressure, 101300.0, 5e4, 1.2e5),
+            clean(u.ambient_temperature, 293.0, 230.0, 330.0)};
+  }
+
+  /// `u` with the wastegate moved to `wastegate` (limited to [0, 1]; NaN: open).
+  [[nodiscard]] PreparedInput with_wastegate(PreparedInput u, double wastegate) const noexcept {
+    u.wastegate_area = p_.wastegate_area * clean(wastegate, 1.0, 0.0, 1.0);
+    return u;
+  }
+
+  /// Every signal, the brake torque included.
+  [[nodiscard]] EngineSignals signals(const EngineState& x, const EngineInput& in) const noexcept {
+    const PreparedInput u = prepare(in);
+    EngineSignals s = air_path(x, u);
+    // brake torque: BMEP - FMEP, the mean piston speed S_p = 2 stroke n = w_e stroke / pi
+    const double bmep = p_.bmep_c1 + p_.bmep_c2 * pressure(x[p_im]);
+    const double sp = u.w_e * p_.stroke / std::numbers::pi;
+    const double fmep = p_.fmep_aux * ((0.464 + 0.0072 * std::pow(sp, 1.8)) * p_.fmep_pi_bl * 1e5 + 0.0215 * bmep) *
+                        std::sqrt(0.075 / p_.bore);
+    s.torque = p_.displacement * (bmep - fmep) / (4.0 * std::numbers::pi);
+    s.air_per_rev = u.w_e > 0 ? s.w_cylinder_air * 2.0 * std::numbers::pi / u.w_e : 0.0;
+    return s;
+  }
+
+  /// The fresh-air flow through the air filter, kg/s: what an air-mass sensor behind it sees.
+  [[nodiscard]] double air_filter_flow(const EngineState& x, const PreparedInput& u) const noexcept {
+    return p_.air_filter.mass_flow(u.p_amb, u.t_amb, pressure(x[p_af]));
+  }
 
   [[nodiscard]] EngineState derivative(const EngineState& x, const EngineInput& in) const noexcept {
-    const Inputs u = inputs(in);
-    const EngineSignals s = signals(x, u);
+    return derivative(x, prepare(in));
+  }
+  [[nodiscard]] EngineState derivative(const EngineState& x, const PreparedInput& u) const noexcept {
+    const EngineSignals s = air_path(x, u);
     const double w = std::isfinite(x[w_tc]) ? std::clamp(x[w_tc], 0.0, 1e5) : 0.0;
     EngineState d;
     d[p_af] = p_.air_R * u.t_amb / p_.v_air_filter * (s.w_air_filter - s.w_compressor + s.w_bypass);
@@ -103,30 +143,29 @@ class MeanValueEngine {
   }
 
  private:
-  struct Inputs {
-    double throttle, wastegate, bypass, w_e, lambda, p_amb, t_amb;
-  };
-
-  // the algebraic part, on inputs already cleaned (signals() and derivative() clean them once)
-  [[nodiscard]] EngineSignals signals(const EngineState& x, const Inputs& u) const noexcept {
-    EngineSignals s{};
+  // The algebraic part without the torque, on prepared inputs. The pressure ratios' logarithms
+  // are taken once and shared: each power of a ratio is an exp of a multiple of its logarithm
+  // (ln(p_em / p_t) serves the turbine flow, its head and efficiency, and the wastegate).
+  [[nodiscard]] EngineSignals air_path(const EngineState& x, const PreparedInput& u) const noexcept {
+    EngineSignals s;  // every field is set below (the torque and air per revolution by signals())
+    s.torque = s.air_per_rev = 0.0;
     const double pa = u.p_amb, ta = u.t_amb;
     const double paf = pressure(x[p_af]), pc = pressure(x[p_c]), pic = pressure(x[p_ic]), pim = pressure(x[p_im]);
     const double pem = pressure(x[p_em]), pt = pressure(x[p_t]);
     const double w = std::isfinite(x[w_tc]) ? std::clamp(x[w_tc], 0.0, 1e5) : 0.0;
     const double alpha = std::isfinite(x[throttle_opening]) ? std::clamp(x[throttle_opening], 0.0, 100.0) : 0.0;
-    const double kc = (p_.air_gamma - 1) / p_.air_gamma, ke = (p_.exhaust_gamma - 1) / p_.exhaust_gamma;
+    const double kc = (p_.air_gamma - 1) / p_.air_gamma;
 
     s.w_air_filter = p_.air_filter.mass_flow(pa, ta, paf);
     // compressor: (3.10)-(3.11) and (3.19)-(3.20); its outlet temperature from the efficiency
     s.compressor_ratio = pc / paf;
-    s.w_compressor = compressor_.mass_flow(units::Pa(paf), units::kelvin(ta), units::rad_per_s(w), s.compressor_ratio).value();
+    const double rise = std::expm1(kc * std::max(std::log(s.compressor_ratio), 0.0));  // Pi_c^((gamma-1)/gamma) - 1
+    s.w_compressor = compressor_.mass_flow_at_rise(units::Pa(paf), units::kelvin(ta), units::rad_per_s(w), rise).value();
     s.compressor_corrected_flow = s.w_compressor * std::sqrt(ta / p_.compressor_t_ref) / (paf / p_.compressor_p_ref);
     s.compressor_efficiency = efficiency_.efficiency_at(s.compressor_corrected_flow, s.compressor_ratio);
-    const double rise = std::pow(std::max(s.compressor_ratio, 1.0), kc) - 1.0;
     s.t_compressor = ta * (1.0 + rise / s.compressor_efficiency);
     s.compressor_power = s.w_compressor * p_.air_cp * (s.t_compressor - ta);
-    s.w_bypass = bypass_.mass_flow(p_.bypass_area * u.bypass, pc, s.t_compressor, paf, ta);
+    s.w_bypass = bypass_.mass_flow(u.bypass_area, pc, s.t_compressor, paf, ta);
     // intercooler
     s.w_intercooler = p_.intercooler.mass_flow(pc, s.t_compressor, pic);
     const auto& c = p_.intercooler_effectiveness;
@@ -137,53 +176,43 @@ class MeanValueEngine {
     const double phi = (alpha * 0.86 + 4.0) * std::numbers::pi / 180.0;
     const auto& a = p_.throttle_area;
     s.throttle_area = std::max(a[0] + a[1] * phi + a[2] * phi * phi, 0.0);
-    s.w_throttle = throttle_.mass_flow(s.throttle_area, pic, s.t_intercooler, pim, s.t_intake);
+    s.w_throttle = throttle_.mass_flow(s.throttle_area, pic, s.t_intercooler, pim, s.t_intake, std::log(pim / pic));
     // cylinders
     const auto& v = p_.volumetric_efficiency;
     const double pk = std::clamp(pim / 1000.0, p_.volumetric_efficiency_p_min, p_.volumetric_efficiency_p_max);
     const double cv = (((v[0] * pk + v[1]) * pk + v[2]) * pk + v[3]) * pk + v[4];
     const double rc = p_.compression_ratio;
-    s.volumetric_efficiency = std::max(cv * (rc - std::pow(pem / pim, 1.0 / p_.exhaust_gamma)) / (rc - 1.0), 0.0);
+    s.volumetric_efficiency = std::max(cv * (rc - std::exp(std::log(pem / pim) / p_.exhaust_gamma)) / (rc - 1.0), 0.0);
     s.w_cylinder_air = s.volumetric_efficiency * p_.displacement * u.w_e * pim / (4.0 * std::numbers::pi * p_.air_R * s.t_intake);
     s.w_fuel = s.w_cylinder_air / (u.lambda * p_.stoichiometric_afr);
     s.w_exhaust = s.w_cylinder_air + s.w_fuel;
-    s.air_per_rev = u.w_e > 0 ? s.w_cylinder_air * 2.0 * std::numbers::pi / u.w_e : 0.0;
     // engine-out temperature and the exhaust-manifold cooling (4.28)
     s.t_engine_out = p_.exhaust_t0 + p_.exhaust_t1 * s.w_exhaust;
     const double we = std::max(s.w_exhaust, 1e-5);
     s.t_exhaust_manifold = ta + (s.t_engine_out - ta) * std::exp(-p_.exhaust_h * p_.exhaust_pipe_area / (we * p_.exhaust_cp));
     // turbine (3.26), (3.33)-(3.34); wastegate in parallel
     const double tem = s.t_exhaust_manifold;
+    const double inv_sqrt_tem = 1.0 / std::sqrt(tem);
     s.turbine_ratio = pem / pt;
-    s.w_turbine = turbine_mass_flow(turbine_, units::Pa(pem), units::kelvin(tem), units::Pa(pt), units::rad_per_s(w)).value();
-    const double tsp = w / std::sqrt(tem);
-    s.bsr = turbine_eta_.bsr(s.turbine_ratio, tsp);
-    s.turbine_efficiency = s.turbine_ratio > 1.0 ? turbine_eta_.efficiency_at(s.turbine_ratio, tsp) : 0.0;
-    const double dh = s.turbine_efficiency * p_.exhaust_cp * tem * (1.0 - std::pow(std::max(s.turbine_ratio, 1.0), -ke));
+    const double log_pi_t = std::log(s.turbine_ratio);
+    s.w_turbine = turbine_.tfp_from_log(log_pi_t) * pem * inv_sqrt_tem;  // (3.22)
+    const double tsp = w * inv_sqrt_tem;
+    const double head = expansion_head_per_kelvin_from_log(log_pi_t, turbine_eta_.gas);
+    s.bsr = turbine_eta_.bsr_from_head(head, tsp);
+    s.turbine_efficiency = s.turbine_ratio > 1.0 ? turbine_eta_.efficiency_at_bsr(s.bsr) : 0.0;
+    const double dh = s.turbine_efficiency * head * tem;
     s.turbine_power = s.w_turbine * dh;
-    const double t_out = tem - dh / p_.exhaust_cp;
-    s.w_wastegate = valve_.mass_flow(p_.wastegate_area * u.wastegate, pem, tem, pt, tem);
+    const double t_out = tem * (1.0 - s.turbine_efficiency * head / turbine_eta_.gas.cp().value());
+    s.w_wastegate = valve_.mass_flow(u.wastegate_area, pem, tem, pt, tem, -log_pi_t);
     const double into_t = s.w_turbine + std::max(s.w_wastegate, 0.0);
     s.t_turbine_out = into_t > 1e-9 ? (s.w_turbine * t_out + std::max(s.w_wastegate, 0.0) * tem) / into_t : tem;
     s.w_exhaust_system = p_.exhaust_system.mass_flow(pt, s.t_turbine_out, pa);
-    // brake torque: BMEP - FMEP, the mean piston speed S_p = 2 stroke n = w_e stroke / pi
-    const double bmep = p_.bmep_c1 + p_.bmep_c2 * pim;
-    const double sp = u.w_e * p_.stroke / std::numbers::pi;
-    const double fmep = p_.fmep_aux * ((0.464 + 0.0072 * std::pow(sp, 1.8)) * p_.fmep_pi_bl * 1e5 + 0.0215 * bmep) *
-                        std::sqrt(0.075 / p_.bore);
-    s.torque = p_.displacement * (bmep - fmep) / (4.0 * std::numbers::pi);
     return s;
   }
 
   /// Non-finite inputs fall back to safe values; each input is limited to its range.
   [[nodiscard]] static double clean(double v, double fallback, double lo, double hi) noexcept {
     return std::isfinite(v) ? std::clamp(v, lo, hi) : fallback;
-  }
-  [[nodiscard]] static Inputs inputs(const EngineInput& u) noexcept {
-    return {clean(u.throttle, 0.0, 0.0, 100.0),        clean(u.wastegate, 1.0, 0.0, 1.0),
-            clean(u.bypass, 0.0, 0.0, 1.0),            clean(u.engine_speed, 0.0, 0.0, 1500.0),
-            clean(u.lambda, 1.0, 0.5, 2.0),            clean(u.ambient_pressure, 101300.0, 5e4, 1.2e5),
-            clean(u.ambient_temperature, 293.0, 230.0, 330.0)};
   }
   /// A pressure state, kept positive (1 kPa at least) and finite for the algebraic part.
   [[nodiscard]] static double pressure(double p) noexcept { return std::isfinite(p) ? std::clamp(p, 1000.0, 1e7) : 1e5; }

@@ -42,13 +42,13 @@ class CompressibleRestriction {
         R_(R),
         pi_lin_(pi_lin),
         critical_(std::pow(2.0 / (gamma + 1.0), gamma / (gamma - 1.0))),
-        psi_lin_(exact(std::max(pi_lin, critical_))) {}
+        log_critical_(std::log(critical_)),
+        psi_lin_(exact(std::max(pi_lin, critical_), std::log(std::max(pi_lin, critical_)))) {}
 
   /// Psi(Pi) for Pi = p_down / p_up in [0, 1].
   [[nodiscard]] double psi(double pi) const noexcept {
     const double x = std::isnan(pi) ? 1.0 : std::clamp(pi, critical_, 1.0);
-    if (x <= pi_lin_) return exact(x);
-    return psi_lin_ * (1.0 - x) / (1.0 - pi_lin_);
+    return psi_from_log(x, std::log(x));
   }
 
   /// Flow from p_up to p_down through the effective area `area` (m^2); negative for reverse flow.
@@ -61,16 +61,33 @@ class CompressibleRestriction {
     if (!(p_down > 0) || !(t_down > 0)) return 0.0;
     return -p_down / std::sqrt(R_ * t_down) * area * psi(p_up / p_down);
   }
+  /// The same with ln(p_down / p_up) given, for a caller that shares it with other models.
+  [[nodiscard]] double mass_flow(double area, double p_up, double t_up, double p_down, double t_down,
+                                 double log_ratio) const noexcept {
+    if (!(area > 0) || !std::isfinite(area) || std::isnan(log_ratio)) return 0.0;
+    if (log_ratio <= 0) {
+      if (!(p_up > 0) || !(t_up > 0)) return 0.0;
+      return p_up / std::sqrt(R_ * t_up) * area * psi_from_log(p_down / p_up, log_ratio);
+    }
+    if (!(p_down > 0) || !(t_down > 0)) return 0.0;
+    return -p_down / std::sqrt(R_ * t_down) * area * psi_from_log(p_up / p_down, -log_ratio);
+  }
 
  private:
-  // 2 g/(g-1) (x^(2/g) - x^((g+1)/g)) = 2 g/(g-1) y (y - x) with y = x^(1/g): one pow, not two
-  [[nodiscard]] double exact(double x) const noexcept {
-    const double y = std::pow(x, 1.0 / gamma_);
+  // Psi at x = Pi in (0, 1] with ln x given; below the critical ratio the flow is choked
+  [[nodiscard]] double psi_from_log(double x, double log_x) const noexcept {
+    if (!(x > critical_)) return exact(critical_, log_critical_);
+    if (x <= pi_lin_) return exact(x, log_x);
+    return psi_lin_ * (1.0 - std::min(x, 1.0)) / (1.0 - pi_lin_);
+  }
+  // 2 g/(g-1) (x^(2/g) - x^((g+1)/g)) = 2 g/(g-1) y (y - x) with y = x^(1/g) = exp(ln x / g)
+  [[nodiscard]] double exact(double x, double log_x) const noexcept {
+    const double y = std::exp(log_x / gamma_);
     const double v = 2.0 * gamma_ / (gamma_ - 1.0) * y * (y - x);
     return std::sqrt(std::max(v, 0.0));
   }
 
-  double gamma_, R_, pi_lin_, critical_, psi_lin_;  // the last two: constants of Psi, computed once
+  double gamma_, R_, pi_lin_, critical_, log_critical_, psi_lin_;  // the last three: constants of Psi
 };
 
 }  // namespace spool::plant

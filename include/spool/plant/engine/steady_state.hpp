@@ -41,7 +41,8 @@ struct SteadyStateOptions {
   const EngineState scale = engine_state_scale();
   EngineState x = engine.initial_state(u, o.initial_turbo_speed);
   sim::Ros2<engine_states> ros(scale, 1);
-  const auto f = [&](const EngineState& s) { return engine.derivative(s, u); };
+  const MeanValueEngine::PreparedInput prepared = engine.prepare(u);
+  const auto f = [&](const EngineState& s) { return engine.derivative(s, prepared); };
   double h = 1e-3;
   for (int k = 1; k <= o.max_steps; ++k) {
     ros.step(x, h, f);
