@@ -206,3 +206,35 @@ TEST_CASE("the validation bench holds a measured air flow and turbo speed and fi
   }
   CHECK_FALSE(run_validation_bench(eng, EngineInput{}, -1.0, 1000.0, 1.0));
 }
+
+// The shapes of docs/plant/engine.md's step plots (as in Figs. 5.41-5.42): a throttle step at
+// 3000 rpm lifts the intake-manifold pressure at once (its fast part, the manifold filling),
+// drawing the boost pressure down for a moment, and the rest follows the turbo as it spools up
+// over its own, much longer time constant; a wastegate step moves the turbo speed first and the
+// boost pressure after it.
+TEST_CASE("step shapes: the manifold before the turbo on a throttle step, the turbo before the boost on a wastegate step",
+          "[plant][engine][steps]") {
+  const MeanValueEngine eng;
+  EngineInput u;
+  u.engine_speed = 3000 * std::numbers::pi / 30;
+  u.throttle = 40.0;
+  u.wastegate = 0.3;
+  const auto r = step_record(eng, u, [](EngineInput& v) { v.throttle = 100.0; }, 1.0, 4.0).value();
+  const std::size_t k0 = 100, end = r.t.size() - 1;  // the step, the end
+  const auto share = [&](const std::vector<double>& v, std::size_t k) { return (v[k] - v[k0 - 1]) / (v[end] - v[k0 - 1]); };
+  // 50 ms after the step the manifold has made a third of its whole rise, the turbo about a
+  // ninth (1 - exp(-0.05 / T_t) for its T_t of about 0.4 s)
+  CHECK(share(r.intake_pressure, k0 + 5) > 0.3);
+  CHECK(share(r.turbo_speed, k0 + 5) < 0.15);
+  CHECK(share(r.intake_pressure, k0 + 5) > 2.0 * share(r.turbo_speed, k0 + 5));
+  double dip = r.boost_pressure[k0 - 1];
+  for (std::size_t k = k0; k < k0 + 20; ++k) dip = std::min(dip, r.boost_pressure[k]);
+  CHECK(dip < r.boost_pressure[k0 - 1] - 200.0);  // Pa: the intercooler volume drains into the manifold
+  CHECK(r.boost_pressure[end] > r.boost_pressure[k0 - 1]);
+  u.throttle = 100.0;
+  u.wastegate = 0.6;
+  const auto w = step_record(eng, u, [](EngineInput& v) { v.wastegate = 0.2; }, 1.0, 4.0).value();
+  const auto share_w = [&](const std::vector<double>& v, std::size_t k) { return (v[k] - v[k0 - 1]) / (v.back() - v[k0 - 1]); };
+  for (std::size_t k : {k0 + 5, k0 + 20, k0 + 50}) CHECK(share_w(w.turbo_speed, k) > share_w(w.boost_pressure, k));
+  CHECK(share_w(w.turbo_speed, k0 + 50) > 0.5);  // the turbo's time constant is well below a second
+}
