@@ -133,6 +133,17 @@ TEST_CASE("the plant's step does not allocate and stays finite and in range for 
   }
   CHECK(allocations == 0);
   CHECK(finite);
+  // and with the experiments' controller in the loop
+  const auto cycle = wot_drive_cycle();
+  auto loop = sim::TurboSpeedLoop::design(plant.options().actuator, cycle).value();
+  plant.set_state(op.state, 0.3, u);
+  {
+    spool::test::AllocationGuard guard;
+    for (int k = 0; k < 5000; ++k) plant.advance(loop(plant.measurements(), k * 1e-3), 1e-3);
+    allocations = guard.allocations();
+  }
+  CHECK(allocations == 0);
+  CHECK(loop.servo().mode() == ServoMode::running);
   CHECK(plant.actuator().position() > -0.01);
   CHECK(plant.actuator().position() < 1.01);
   const auto& m = plant.measurements();
