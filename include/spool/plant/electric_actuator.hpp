@@ -312,12 +312,7 @@ class ElectricActuator {
     if (!(theta > 0.0 && theta < 1.0)) return;  // at an end already: the first try stands
     // the forces of the two parts from the crank angle (the phasors stay as the first try left them)
     const double w = 2.0 * r.half_angle / h;
-    auto force = [&](double t) {
-      double p = 1.0;
-      for (std::size_t i = 0; i < orders; ++i)
-        p += exhaust_.amplitudes[i] * std::sin(exhaust_.orders[i] * (angle0 + w * t) + exhaust_.phases[i]);
-      return (m0 + mean_rate_ * t) * p;
-    };
+    auto force = [&](double t) { return (m0 + mean_rate_ * t) * exhaust_.pulsation_at_angle(angle0 + w * t); };
     const double h1 = theta * h, h2 = h - h1, f_split = force(h1);
     x_ = x0;
     v_ = v0;

@@ -25,10 +25,12 @@ struct ExhaustPulsation {
   /// f at time t, the engine speed constant since t = 0.
   [[nodiscard]] double force(double t) const noexcept { return force_at_angle(engine_speed_rpm * std::numbers::pi / 30.0 * t); }
   /// f at the crank angle `theta` (rad, counted from t = 0): order i is sin(order_i theta + phase_i).
-  [[nodiscard]] double force_at_angle(double theta) const noexcept {
+  [[nodiscard]] double force_at_angle(double theta) const noexcept { return mean * pulsation_at_angle(theta); }
+  /// The factor 1 + sum_i a_i sin(order_i theta + phase_i) on the mean at the crank angle theta.
+  [[nodiscard]] double pulsation_at_angle(double theta) const noexcept {
     double s = 1.0;
     for (std::size_t i = 0; i < orders.size(); ++i) s += amplitudes[i] * std::sin(orders[i] * theta + phases[i]);
-    return mean * s;
+    return s;
   }
 };
 

@@ -73,9 +73,10 @@ struct BasicEllipseCompressor {
  private:
   // (3.7), (3.10), (3.11) on checked inputs
   [[nodiscard]] units::MassFlow<T> flow(T p, T t, T wv, T rise) const noexcept {
+    const T psi = head_parameter_at_rise(rise, units::Temperature<T>::from_value(t), units::AngularVelocity<T>::from_value(wv),
+                                         diameter, gas);
     const T n = wv / (T(2) * std::numbers::pi_v<T>);
     const T d = diameter.value();
-    const T psi = gas.cp().value() * t * rise / (n * n * d * d);
     const T m = n * d * d * d * p / (gas.R.value() * t) * flow_parameter_at(psi);
     return units::MassFlow<T>::from_value(detail::finite_or(m, T(0)));
   }

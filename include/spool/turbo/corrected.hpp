@@ -59,13 +59,21 @@ template <std::floating_point T>
   return w.value() / std::sqrt(t_em.value());
 }
 
+/// Psi of (3.7) from the isentropic temperature rise Pi^((gamma-1)/gamma) - 1, for a caller
+/// that has it already: c_p T_in rise / (N D)^2, with N = w / (2 pi) in revolutions per second.
+template <std::floating_point T>
+[[nodiscard]] inline T head_parameter_at_rise(T isentropic_rise, units::Temperature<T> t_in, units::AngularVelocity<T> w,
+                                              units::Length<T> diameter, const Gas<T>& gas) noexcept {
+  const T n = w.value() / (T(2) * std::numbers::pi_v<T>);
+  const T d = diameter.value();
+  return gas.cp().value() * t_in.value() * isentropic_rise / (n * n * d * d);
+}
+
 /// Psi of (3.7): the dimensionless head, with N = w / (2 pi) in revolutions per second.
 template <std::floating_point T>
 [[nodiscard]] inline T head_parameter(T pressure_ratio, units::Temperature<T> t_in, units::AngularVelocity<T> w,
                                       units::Length<T> diameter, const Gas<T>& gas) noexcept {
-  const T n = w.value() / (T(2) * std::numbers::pi_v<T>);
-  const T d = diameter.value();
-  return isentropic_compression_enthalpy(t_in, pressure_ratio, gas).value() / (n * n * d * d);
+  return head_parameter_at_rise(std::pow(pressure_ratio, gas.isentropic_exponent()) - T(1), t_in, w, diameter, gas);
 }
 
 /// Phi of (3.8): the dimensionless flow rate.

@@ -48,7 +48,6 @@ class ReferenceEngine {
     for (int i = 0; i < engine_states; ++i) z_[static_cast<std::size_t>(i)] = x[i];
     z_[valve_position] = wastegate_position;
     z_[valve_velocity] = 0.0;
-    u_ = u;
     sensors_.reset(sensed_signals(engine_, x, engine_.prepare(engine_input(u, wastegate_position)), wastegate_position));
   }
 
@@ -94,9 +93,6 @@ class ReferenceEngine {
   struct Change {
     double time, u;
   };
-  [[nodiscard]] static EngineInput engine_input(const PlantInput& u, double wastegate) noexcept {
-    return {u.throttle, wastegate, u.bypass, u.engine_speed, u.lambda, u.ambient_pressure, u.ambient_temperature};
-  }
   [[nodiscard]] const Change* next_change() const noexcept {
     return applied_count_ < pending_count_ ? &pending_[applied_count_ % pending_.size()] : nullptr;
   }
@@ -111,9 +107,8 @@ class ReferenceEngine {
       for (int i = 0; i < engine_states; ++i) x[i] = z[static_cast<std::size_t>(i)];
       const EngineState dx = engine_.derivative(x, engine_input(u, z[valve_position]));
       for (int i = 0; i < engine_states; ++i) dz[static_cast<std::size_t>(i)] = dx[i];
-      ExhaustPulsation e = o_.pulsation;
-      e.mean = o_.exhaust_force_per_pa * (x[p_em] - x[p_t]);
-      const double f_exh = e.force_at_angle(angle_start + we * (t - t_start));
+      const double f_exh =
+          o_.exhaust_force_per_pa * (x[p_em] - x[p_t]) * o_.pulsation.pulsation_at_angle(angle_start + we * (t - t_start));
       dz[valve_position] = z[valve_velocity];
       dz[valve_velocity] = actuator_.acceleration(z[valve_position], z[valve_velocity], u_motor, f_exh);
     };
@@ -129,7 +124,6 @@ class ReferenceEngine {
   ElectricActuator actuator_;  // its model only (acceleration), not its integrator
   EngineSensors sensors_;
   State z_{};
-  PlantInput u_{};
   std::array<Change, 1024> pending_{};
   std::size_t pending_count_ = 0, applied_count_ = 0;
   double applied_u_ = 0.0, t_ = 0.0, crank_angle_ = 0.0;

@@ -108,6 +108,11 @@ class EngineSensors {
   EngineMeasurements m_{};
 };
 
+/// The engine model's input: the plant's, with the valve at `wastegate`.
+[[nodiscard]] inline EngineInput engine_input(const PlantInput& u, double wastegate) noexcept {
+  return {u.throttle, wastegate, u.bypass, u.engine_speed, u.lambda, u.ambient_pressure, u.ambient_temperature};
+}
+
 /// The true values of what the sensors measure, from the engine's state and prepared input.
 [[nodiscard]] inline EngineMeasurements sensed_signals(const MeanValueEngine& engine, const EngineState& x,
                                                        const MeanValueEngine::PreparedInput& u, double valve_position) noexcept {
@@ -187,15 +192,10 @@ class TurbochargedEngine {
   /// p_em with its pulsations now (the pressure that pushes on the valve), Pa.
   [[nodiscard]] double pulsating_exhaust_pressure() const noexcept {
     const EngineState& x = sim_.state();
-    ExhaustPulsation e = o_.pulsation;
-    e.mean = x[p_em] - x[p_t];
-    return x[p_t] + e.force_at_angle(actuator_.crank_angle());
+    return x[p_t] + (x[p_em] - x[p_t]) * o_.pulsation.pulsation_at_angle(actuator_.crank_angle());
   }
 
  private:
-  [[nodiscard]] static EngineInput engine_input(const PlantInput& u, double wastegate) noexcept {
-    return {u.throttle, wastegate, u.bypass, u.engine_speed, u.lambda, u.ambient_pressure, u.ambient_temperature};
-  }
   [[nodiscard]] EngineMeasurements truth() const noexcept {
     return sensed_signals(sim_.engine(), sim_.state(), sim_.prepared_input(), actuator_.position());
   }
