@@ -1,5 +1,5 @@
 # The two commands of the README. Each installs what is missing, configures, builds and runs.
-#   make demo   the closed-loop example, printed as a table
+#   make demo   a boost step on the engine model: the cascade against the baseline, a table and a plot
 #   make test   the whole test suite (ctest, exits non-zero on any failure)
 # Presets live in CMakePresets.json; `make build PRESET=clang` builds any of them.
 
@@ -17,8 +17,10 @@ build: deps
 
 demo: deps
 	$(CMAKE) --preset release >/dev/null
-	$(CMAKE) --build --preset release --target actuator_pd
-	./build/release/examples/actuator_pd
+	$(CMAKE) --build --preset release --target boost_step
+	mkdir -p build/demo
+	./build/release/examples/boost_step --out build/demo
+	@echo "the plot: build/demo/boost_step.png (the traces beside it as CSV)"
 
 test: build
 	ctest --preset $(PRESET)

@@ -7,6 +7,7 @@ add_executable(spool_benchmarks
   compensator_bench.cpp
   actuator_bench.cpp
   engine_bench.cpp
+  cascade_bench.cpp
 )
 target_link_libraries(spool_benchmarks PRIVATE spool::spool benchmark::benchmark_main)
 target_include_directories(spool_benchmarks PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

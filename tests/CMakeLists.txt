@@ -28,6 +28,9 @@ add_executable(spool_tests
   setpoint/setpoint_test.cpp
   compensator/compensator_test.cpp
   servo/servo_test.cpp
+  compose/compose_test.cpp
+  cascade/boost_controller_test.cpp
+  cascade/boost_step_test.cpp
   maps/table_test.cpp
   maps/map_reader_test.cpp
   sim/step_response_test.cpp
@@ -71,6 +74,14 @@ spool_compile_fail_test(pressure_plus_temperature failtest/pressure_plus_tempera
   "operator\\+|invalid operands")
 spool_compile_fail_test(block_without_reset failtest/block_without_reset.cpp
   "it must have `void reset\\(\\) noexcept`")
+spool_compile_fail_test(cascade_unit_mismatch failtest/cascade_unit_mismatch.cpp
+  "command and the inner block's reference are different quantities")
+spool_compile_fail_test(cascade_scalar_mismatch failtest/cascade_scalar_mismatch.cpp
+  "use different scalar types")
+spool_compile_fail_test(boost_controller_missing_signal failtest/boost_controller_missing_signal.cpp
+  "have no `turbo_speed`")
+spool_compile_fail_test(boost_controller_signal_unit failtest/boost_controller_signal_unit.cpp
+  "The signal `boost_pressure` must be a units::Pressure")
 
 # ---- the installed package, consumed as a user would -----------------------------
 add_test(NAME package.install_and_consume

@@ -35,6 +35,16 @@
 #include "spool/setpoint/setpoint_ports.hpp"
 #include "spool/setpoint/zero_slope_setpoint.hpp"
 
+#include "spool/compose/cascade.hpp"
+#include "spool/compose/every.hpp"
+#include "spool/compose/ports.hpp"
+
+#include "spool/cascade/baseline_controller.hpp"
+#include "spool/cascade/boost_controller.hpp"
+#include "spool/cascade/boost_loop.hpp"
+#include "spool/cascade/design_boost_controller.hpp"
+#include "spool/cascade/ecu_signals.hpp"
+
 #include "spool/servo/end_stop_search.hpp"
 #include "spool/servo/wastegate_servo.hpp"
 
@@ -56,6 +66,7 @@
 #include "spool/plant/vacuum_actuator.hpp"
 #include "spool/plant/engine/drive_cycle.hpp"
 #include "spool/plant/engine/engine_experiments.hpp"
+#include "spool/plant/engine/boost_calibration.hpp"
 #include "spool/plant/engine/engine_parameters.hpp"
 #include "spool/plant/engine/engine_simulator.hpp"
 #include "spool/plant/engine/mean_value_engine.hpp"
@@ -65,6 +76,8 @@
 #include "spool/plant/engine/validation_bench.hpp"
 // (spool/plant/engine/reference_engine.hpp, the reference integrator, brings in Boost.Odeint:
 // include it where it is needed)
+#include "spool/sim/boost_design.hpp"
+#include "spool/sim/boost_step.hpp"
 #include "spool/sim/closed_loop.hpp"
 #include "spool/sim/rosenbrock.hpp"
 #include "spool/sim/servo_loop.hpp"

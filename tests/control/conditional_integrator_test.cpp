@@ -130,3 +130,15 @@ TEST_CASE("design_conditional_integrator names what is wrong", "[conditional_int
   CHECK(design_conditional_integrator<float>(O{.sample_time = ms(10.0), .integral_gain = 1, .output_min = 1, .output_max = 0})
             .error().code == Errc::invalid_argument);
 }
+
+TEMPLATE_TEST_CASE("held, it stands still; the reset of (4.26) still acts", "[conditional_integrator][hold]", float, double) {
+  using T = TestType;
+  auto ci = make<T>(3);
+  for (int k = 0; k < 5; ++k) (void)ci.step(at<T>(150, 148, 0.4));  // 5 rad/s
+  auto held = at<T>(150, 140, 0.4);
+  held.hold = true;
+  for (int k = 0; k < 10; ++k) CHECK(ci.step(held).correction.value() == Approx(5).epsilon(1e-5));
+  held.wastegate_position = ratio(T(0));  // shut with too little boost: blocked, reset after 3
+  for (int k = 0; k < 3; ++k) (void)ci.step(held);
+  CHECK(ci.step(held).correction.value() == T(0));
+}

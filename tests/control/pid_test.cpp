@@ -185,3 +185,16 @@ TEST_CASE("design_pid names what is wrong", "[pid][design]") {
         Errc::invalid_argument);
   CHECK(design_pid<float>({1, INFINITY, 0}, ok).has_value());  // no integral action is allowed
 }
+
+TEST_CASE("a held sample keeps the integrator; P acts", "[pid][hold]") {
+  // Kp = 2, Ti = 0.5 s, Ts = 10 ms: each unit of error adds 0.04 to I
+  auto pid = design_pid<double>({2.0, 0.5, 0.0}, {.sample_time = ms(10.0), .mu = 0.1, .output_min = -100.0, .output_max = 100.0}).value();
+  for (int k = 0; k < 5; ++k) (void)pid.step({ratio(1.0), ratio(0.0)});
+  CHECK(pid.integrator() == Approx(0.2));
+  for (int k = 0; k < 5; ++k) {
+    const auto y = pid.step({ratio(3.0), ratio(0.0), true});
+    CHECK(y.u.value() == Approx(2.0 * 3.0 + 0.2));
+  }
+  CHECK(pid.integrator() == Approx(0.2));
+  CHECK(pid.step({ratio(3.0), ratio(0.0)}).u.value() == Approx(6.0 + 0.2 + 0.12));
+}

@@ -108,6 +108,29 @@ TEST_CASE("the two-time-constant model (5.3) is recovered", "[ident][two_time_co
   CHECK(id->model.T2 == Approx(0.08).epsilon(0.05));
 }
 
+TEST_CASE("the two-time-constant model of one step from rest keeps the sign of its gain", "[ident][two_time_constants]") {
+  // a wastegate opening by 0.07 at t = 0.1 s lowers the boost, K = -2.9e5 Pa per unit of travel,
+  // through three lags (1 + 0.5 s)(1 + 0.1 s)(1 + 0.03 s) that (5.3) only approximates; Ts = 10 ms,
+  // from rest at 170 kPa. The gain is the product of the lags' static gains whatever their fit.
+  const double ts = 0.01;
+  std::vector<double> u(500, 0.0);
+  for (std::size_t k = 10; k < u.size(); ++k) u[k] = 0.07;
+  Eigen::MatrixXd A(3, 3), B(3, 1);
+  A << -1 / 0.5, 0, 0, 1 / 0.1, -1 / 0.1, 0, 0, 1 / 0.03, -1 / 0.03;
+  B << -2.9e5 / 0.5, 0, 0;
+  const auto fg = zoh(A, B, units::seconds(ts)).value();
+  Eigen::Vector3d x(0, 0, 0);
+  std::vector<double> y(u.size());
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    y[k] = x(2) + 170e3;
+    x = fg.F * x + fg.G * u[k];
+  }
+  auto id = identify_two_time_constants(u, y, units::seconds(ts));
+  REQUIRE(id);
+  CHECK(id->model.K == Approx(-2.9e5).epsilon(0.02));
+  CHECK(id->model.T1 + id->model.T2 == Approx(0.63).epsilon(0.1));
+}
+
 TEST_CASE("the integrating motor (3.38) is identified from square pulses and cross-validated", "[ident][motor]") {
   // K = 16 travel/s, T = 20 ms, L = 2 ms at 1 kHz; position noise 0.1 % of travel
   const double ts = 1e-3, K = 16.0, T = 0.02;

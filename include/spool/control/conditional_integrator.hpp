@@ -10,8 +10,16 @@
 // change of operating point and the integrator is reset to zero, so that a new correction
 // is built from scratch (section 4.3.2). Integration is backward Euler, I += K_I Ts e.
 //
+// One input adds to (4.26): `hold`, set by the cascade while its inner loop is still in transient
+// (the turbo speed far from its reference), stops the integrator where it is. F_boost is to
+// remove the static error the feed-forward leaves; during a step the boost error is the inner
+// loop's transient, and integrating it winds the correction up against a response that is
+// already on its way (an overshoot once the boost arrives). With `hold` always false this is
+// (4.26) as published.
+//
 // Ports:   input  { reference, measurement }  InputUnit (boost pressure),
 //                 { wastegate_position }      Ratio, 0 closed, 1 open (the thesis' convention)
+//                 { hold }                    stand still (the reset condition still acts)
 //          output { correction }              OutputUnit (turbo speed), within the limits
 //                 { blocked }                 true while the condition of (4.26) holds
 // Run time: a non-finite input holds the output and the state.
@@ -48,6 +56,7 @@ class ConditionalIntegrator {
     input_signal reference;
     input_signal measurement;
     units::Ratio<T> wastegate_position;
+    bool hold = false;  ///< stand still: do not integrate (the reset of (4.26) still acts)
   };
   struct output {
     output_signal correction;
@@ -73,10 +82,14 @@ class ConditionalIntegrator {
     } else {
       blocked_count_ = 0;
       const T next = i_ + c_.ki_ts * e;
-      if (std::isfinite(next)) i_ = std::clamp(next, c_.out_min, c_.out_max);
+      if (!in.hold && std::isfinite(next)) i_ = std::clamp(next, c_.out_min, c_.out_max);
     }
     return {output_signal::from_value(i_), blocked};
   }
+
+  /// Ports for spool::cascade (spool/compose/ports.hpp).
+  static constexpr auto& reference_of(input& in) noexcept { return in.reference; }
+  static constexpr const auto& command_of(const output& out) noexcept { return out.correction; }
 
   constexpr void reset() noexcept {
     i_ = std::clamp(T(0), c_.out_min, c_.out_max);

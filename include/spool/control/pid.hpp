@@ -15,6 +15,8 @@
 // it really applied through track(): the speed loop feeds back f_turb(sat(u_wg)), the
 // virtual signal of the position that was commanded. The integrator is also kept within
 // [u_min, u_max]. Without integral action (Ti = +infinity) the integrator stays at zero.
+// An input may hold the integrator for a sample (conditional integration, as the cascade's
+// outer loop does while its inner loop is in transient): I[k] = I[k-1], P and D act as usual.
 //
 // Ports:   input  { reference, measurement }   InputUnit
 //          output { u, unsaturated }           OutputUnit; u within [u_min, u_max]
@@ -53,6 +55,7 @@ class Pid {
   struct input {
     input_signal reference;
     input_signal measurement;
+    bool hold = false;  ///< the integrator stands still this sample (conditional integration); P and D act
   };
   struct output {
     output_signal u;            ///< saturated command
@@ -75,7 +78,7 @@ class Pid {
     const T d_in = c_.derivative_on_measurement ? -y : e;
     const T d_prev = primed_ ? d_prev_ : d_in;
     const T p = c_.kp * e;
-    const T i = i_ + c_.ki * e;
+    const T i = in.hold ? i_ : i_ + c_.ki * e;
     const T d = c_.ad * d_ + c_.bd * (d_in - d_prev);
     const T v = p + i + d;
     if (!std::isfinite(v) || !std::isfinite(i) || !std::isfinite(d)) {
@@ -85,7 +88,7 @@ class Pid {
       return held();
     }
     const T u = std::clamp(v, c_.u_min, c_.u_max);
-    i_ = std::clamp(i + c_.kb * (u - v), c_.i_min, c_.i_max);
+    i_ = in.hold ? i : std::clamp(i + c_.kb * (u - v), c_.i_min, c_.i_max);
     d_ = d;
     d_prev_ = d_in;
     primed_ = true;
@@ -102,6 +105,10 @@ class Pid {
     i_ = std::clamp(i_ + c_.kb * (a - u_), c_.i_min, c_.i_max);
     u_ = std::clamp(a, c_.u_min, c_.u_max);
   }
+
+  /// Ports for spool::cascade (spool/compose/ports.hpp).
+  static constexpr auto& reference_of(input& in) noexcept { return in.reference; }
+  static constexpr const auto& command_of(const output& out) noexcept { return out.u; }
 
   constexpr void reset() noexcept {
     i_ = std::clamp(T(0), c_.i_min, c_.i_max);

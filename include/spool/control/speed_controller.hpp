@@ -50,6 +50,10 @@ class SpeedController {
     return {inv.position, inv.speed, inv.saturation};
   }
 
+  /// Ports for spool::cascade (spool/compose/ports.hpp).
+  static constexpr auto& reference_of(input& in) noexcept { return in.reference; }
+  static constexpr const auto& command_of(const output& out) noexcept { return out.position; }
+
   void reset() noexcept { pid_.reset(); }
   /// Bumpless start at a known position: the integrator takes f_turb(position).
   void reset(units::Ratio<scalar> position, const CompensatorInput<scalar>& op) noexcept {

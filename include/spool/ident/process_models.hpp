@@ -224,7 +224,9 @@ Expected<Identified<Model>> search_delays(const std::vector<double>& y, int max_
       if (!fg) return std::vector<double>(y.size(), 1e30);
       const Eigen::Matrix2d F = fg->F;
       const Eigen::Vector2d G = fg->G;
-      const Eigen::Vector2d x0(y[0] - p(3), y[0] - p(3));
+      // at rest at the first input: a free initial state would let the fit explain a step
+      // response as the decay of an initial condition, with any gain
+      const Eigen::Vector2d x0(p(0) * u[0], p(0) * u[0]);
       return detail::simulate<2>(F, G, 1, u, d, x0, p(3));
     };
     const double T = first->model.T;

@@ -231,6 +231,10 @@ class WastegateServo {
   }
 
   /// Back to the start-up search.
+  /// Ports for spool::cascade (spool/compose/ports.hpp).
+  static constexpr auto& reference_of(input& in) noexcept { return in.set_point; }
+  static constexpr const auto& command_of(const output& out) noexcept { return out.duty; }
+
   void reset() noexcept {
     mode_ = ServoMode::searching;
     c_.search.reset();

@@ -3,8 +3,8 @@
 //   w = MAP(p_02,SP / p_01, m_c,SP)                                                      (4.14)
 //
 // The table is generated on a regular NX x NY grid of pressure ratio and corrected mass
-// flow from a fitted extended-ellipse compressor model (section 4.2.2 uses the same model to
-// interpolate and extrapolate the map): at each grid point the corrected speed whose speed
+// flow from a compressor model, e.g. a fitted extended ellipse (section 4.2.2 uses the same
+// model to interpolate and extrapolate the map): at each grid point the corrected speed whose speed
 // line passes through it is found by bisection on the model's flow (3.18). At run time the
 // request is corrected (3.5), looked up with bilinear interpolation, and the corrected speed
 // taken back to a physical one with the inlet temperature.
@@ -52,6 +52,10 @@ class MapSetpoint {
       return held_.emit(std::numeric_limits<T>::quiet_NaN());
     return held_.emit(table_(pi, m_corr) * std::sqrt(t01 / t_ref_));
   }
+  /// Ports for spool::cascade (spool/compose/ports.hpp).
+  static constexpr auto& reference_of(input& in) noexcept { return in.boost_pressure_request; }
+  static constexpr const auto& command_of(const output& out) noexcept { return out.turbo_speed; }
+
   void reset() noexcept { held_.last = T(0); }
 
   [[nodiscard]] const table_type& table() const noexcept { return table_; }
@@ -69,15 +73,20 @@ struct MapSetpointGrid {
   double max_normalised_speed = 1.3;  ///< the bisection's upper bound, as a fraction of the model's N_max
 };
 
-template <std::floating_point T, std::size_t NX, std::size_t NY>
-[[nodiscard]] Expected<MapSetpoint<T, NX, NY>> make_map_setpoint(const ExtendedEllipseCompressor<double>& model,
-                                                                 const MapSetpointGrid& g,
-                                                                 units::AngularVelocity<double> max_speed) {
+/// The same from any compressor model: `corrected_flow(n, pi)` gives the corrected mass flow
+/// (kg/s) at normalised corrected speed n (a fraction of `max_speed`, the model's N_max) and
+/// pressure ratio pi, at the reference conditions `p_ref`, `t_ref` of the corrected quantities.
+template <std::floating_point T, std::size_t NX, std::size_t NY, class CorrectedFlow>
+[[nodiscard]] Expected<MapSetpoint<T, NX, NY>> make_map_setpoint(CorrectedFlow corrected_flow, units::AngularVelocity<double> model_max_speed,
+                                                                 units::Pressure<double> p_ref, units::Temperature<double> t_ref,
+                                                                 const MapSetpointGrid& g, units::AngularVelocity<double> max_speed) {
   static_assert(NX >= 2 && NY >= 2, "A look-up set point needs at least two breakpoints on each axis.");
   if (!(g.pi_min >= 1.0) || !(g.pi_max > g.pi_min) || !(g.m_min >= 0.0) || !(g.m_max > g.m_min) ||
       !(g.max_normalised_speed > 0) || !std::isfinite(g.pi_max) || !std::isfinite(g.m_max))
     return make_error(Errc::invalid_argument,
                       "make_map_setpoint: the grid needs 1 <= pi_min < pi_max and 0 <= m_min < m_max, all finite");
+  if (!(model_max_speed.value() > 0) || !std::isfinite(model_max_speed.value()))
+    return make_error(Errc::invalid_argument, "make_map_setpoint: the model's N_max must be positive and finite");
   std::array<double, NX> pis{};
   std::array<double, NY> flows{};
   std::array<std::array<double, NY>, NX> speeds{};
@@ -88,19 +97,27 @@ template <std::floating_point T, std::size_t NX, std::size_t NY>
       // the speed line through (pi, m): flow rises with speed at a fixed pressure ratio
       double lo = 0.0, hi = g.max_normalised_speed;
       const double target = flows[j];
-      if (model.corrected_mass_flow_at(hi, pis[i]) <= target) {
+      if (corrected_flow(hi, pis[i]) <= target) {
         lo = hi;
       } else {
         for (int k = 0; k < 100; ++k) {
           const double mid = 0.5 * (lo + hi);
-          (model.corrected_mass_flow_at(mid, pis[i]) < target ? lo : hi) = mid;
+          (corrected_flow(mid, pis[i]) < target ? lo : hi) = mid;
         }
       }
-      speeds[i][j] = 0.5 * (lo + hi) * model.max_speed.value();
+      speeds[i][j] = 0.5 * (lo + hi) * model_max_speed.value();
     }
   auto table = make_table2d<T, NX, NY>(pis, flows, speeds, Extrapolation::clamp);
   if (!table) return table.error();
-  return MapSetpoint<T, NX, NY>(*table, model.reference_pressure, model.reference_temperature, max_speed);
+  return MapSetpoint<T, NX, NY>(*table, p_ref, t_ref, max_speed);
+}
+
+template <std::floating_point T, std::size_t NX, std::size_t NY>
+[[nodiscard]] Expected<MapSetpoint<T, NX, NY>> make_map_setpoint(const ExtendedEllipseCompressor<double>& model,
+                                                                 const MapSetpointGrid& g,
+                                                                 units::AngularVelocity<double> max_speed) {
+  return make_map_setpoint<T, NX, NY>([&model](double n, double pi) { return model.corrected_mass_flow_at(n, pi); },
+                                      model.max_speed, model.reference_pressure, model.reference_temperature, g, max_speed);
 }
 
 static_assert(assert_block<MapSetpoint<float, 4, 4>>());

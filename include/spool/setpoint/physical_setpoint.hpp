@@ -68,6 +68,10 @@ class PhysicalSetpoint {
     const T m = std::max(in.mass_flow_request.value(), T(0));
     return held_.emit(speed(std::max(pi, T(1)), m, p01, t01));
   }
+  /// Ports for spool::cascade (spool/compose/ports.hpp).
+  static constexpr auto& reference_of(input& in) noexcept { return in.boost_pressure_request; }
+  static constexpr const auto& command_of(const output& out) noexcept { return out.turbo_speed; }
+
   void reset() noexcept { held_.last = T(0); }
 
  private:

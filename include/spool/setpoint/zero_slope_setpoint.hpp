@@ -63,6 +63,10 @@ class ZeroSlopeSetpoint {
       return held_.emit(std::numeric_limits<T>::quiet_NaN());
     return held_.emit(corrected_speed(pi) * std::sqrt(t01 / t_ref_));
   }
+  /// Ports for spool::cascade (spool/compose/ports.hpp).
+  static constexpr auto& reference_of(input& in) noexcept { return in.boost_pressure_request; }
+  static constexpr const auto& command_of(const output& out) noexcept { return out.turbo_speed; }
+
   void reset() noexcept { held_.last = T(0); }
 
  private:

@@ -38,6 +38,17 @@ namespace spool::plant {
 /// A record of the engine sampled every `sample_time`.
 struct EngineRecord {
   std::vector<double> t, throttle, wastegate, turbo_speed, boost_pressure, intake_pressure, air_flow;
+
+  /// One sample: the simulator's state after a step under `u`.
+  void append(const EngineSimulator& sim, const EngineInput& u) {
+    t.push_back(sim.time());
+    throttle.push_back(u.throttle);
+    wastegate.push_back(u.wastegate);
+    turbo_speed.push_back(sim.state()[w_tc]);
+    boost_pressure.push_back(sim.state()[p_ic]);
+    intake_pressure.push_back(sim.state()[p_im]);
+    air_flow.push_back(sim.signals().w_compressor);
+  }
 };
 
 /// From the steady state at `u`: `before` s as it is, then `change` applied to the input,
@@ -55,14 +66,7 @@ template <class Change>
   for (std::size_t k = 0; k < n; ++k) {
     if (k == n_before) change(u);
     sim.advance(u, sample_time);
-    const auto s = sim.signals();
-    r.t.push_back(sim.time());
-    r.throttle.push_back(u.throttle);
-    r.wastegate.push_back(u.wastegate);
-    r.turbo_speed.push_back(sim.state()[w_tc]);
-    r.boost_pressure.push_back(sim.state()[p_ic]);
-    r.intake_pressure.push_back(sim.state()[p_im]);
-    r.air_flow.push_back(s.w_compressor);
+    r.append(sim, u);
   }
   return r;
 }

@@ -72,6 +72,9 @@ class MeanValueEngine {
         bypass_{p.air_gamma, p.air_R, p.throttle_pi_lin} {}
 
   [[nodiscard]] const EngineParameters& parameters() const noexcept { return p_; }
+  /// The compressor's flow and efficiency models, e.g. to draw the map a test cell would measure.
+  [[nodiscard]] const BasicEllipseCompressor<double>& compressor() const noexcept { return compressor_; }
+  [[nodiscard]] const CompressorEfficiency<double>& compressor_efficiency() const noexcept { return efficiency_; }
 
   /// Ambient pressure in every volume, the turbo at `turbo_speed`, the throttle at its command.
   [[nodiscard]] EngineState initial_state(const EngineInput& u, double turbo_speed = 2000.0) const noexcept {

@@ -62,13 +62,7 @@ struct ValidationBenchResult {
     u.throttle = throttle->step({units::Ratio<double>::from_value(air_flow), units::Ratio<double>::from_value(s.w_compressor)}).u.value();
     u.wastegate = wastegate->step({units::Ratio<double>::from_value(turbo_speed), units::Ratio<double>::from_value(w)}).u.value();
     sim.advance(u, ts);
-    res.record.t.push_back(sim.time());
-    res.record.throttle.push_back(u.throttle);
-    res.record.wastegate.push_back(u.wastegate);
-    res.record.turbo_speed.push_back(sim.state()[w_tc]);
-    res.record.boost_pressure.push_back(sim.state()[p_ic]);
-    res.record.intake_pressure.push_back(sim.state()[p_im]);
-    res.record.air_flow.push_back(sim.signals().w_compressor);
+    res.record.append(sim, u);
   }
   res.throttle = u.throttle;
   res.wastegate = u.wastegate;

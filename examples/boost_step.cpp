@@ -1,0 +1,238 @@
+// A step in the boost-pressure request on the engine model (section 5.13, Figs. 5.41-5.46):
+// the cascade of the thesis, designed from models identified on the engine, against the
+// baseline of open-source ECUs (a wastegate table and a PID on boost pressure) and against the
+// physical limit (the wastegate shut from the step on). The throttle holds a constant air mass
+// per revolution, as in the thesis' test cell; sensor noise, lags and exhaust pulsations are on.
+//
+//   boost_step [--rpm 3000] [--load 1.59] [--from 170] [--to 210] [--setpoint physical|map|zero-slope]
+//              [--boost imc|integrator] [--all] [--json] [--out DIR]
+//              [--tc-speed S] [--tc-boost S] [--kb K] [--band RAD_S] [--pi 0|1] [--tc-baseline S]
+//              [--throttle-kp KP] [--throttle-ti S]
+//
+// --load in g per revolution (0: wide-open throttle), --from/--to in kPa. --all runs every set
+// point with each F_boost. The tuning options override BoostTuning's (design_boost_controller.hpp)
+// and BaselineTuning's defaults. Prints a table (or, with --json, one JSON object), writes
+// boost_step.csv (the first cascade), boost_step_baseline.csv, boost_step_limit.csv and
+// boost_step.png.
+#include <spool/sim/boost_design.hpp>
+#include <spool/sim/boost_step.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "report.hpp"
+
+namespace {
+using namespace spool;
+using namespace spool::sim;
+
+using Integrator = ConditionalIntegrator<double>;
+using Imc = Pid<double, units::si::pressure, units::si::angular_velocity>;
+template <class F1, class FBoost>
+using ThesisCascade = BoostController<F1, FBoost, EmpiricalCompensator<double>>;
+
+struct Row {
+  std::string name;
+  BoostStepResult result;
+};
+
+void print_table(const std::vector<Row>& rows, double limit) {
+  std::printf("%-28s %8s %8s %9s %9s %9s %9s %7s %9s\n", "controller", "t90 [s]", "t90/lim", "overshoot", "settle[s]", "ss [kPa]",
+              "osc", "travel", "N_pk[k/s]");
+  for (const auto& r : rows) {
+    const auto& m = r.result.metrics;
+    std::printf("%-28s %8.3f %8.2f %8.1f%% %9.3f %9.2f %8.1f%% %7.2f %9.2f\n", r.name.c_str(), m.rise_time_90, m.rise_time_90 / limit,
+                100 * m.overshoot, m.settling_time - m.rise_time_90, m.steady_state_error / 1e3, 100 * m.oscillation, m.wastegate_travel,
+                m.turbo_speed_peak / 1e3);
+  }
+}
+
+void print_json(const BoostStepOptions& o, double limit, const std::vector<Row>& rows) {
+  using examples::json_number;
+  std::printf("{\"engine_speed_rpm\": %s, \"air_per_rev_g\": %s, \"boost_from_kpa\": %s, \"boost_to_kpa\": %s, \"physical_limit_t90_s\": %s, \"controllers\": {",
+              json_number(o.engine_speed_rpm).c_str(), json_number(o.air_per_rev * 1e3).c_str(), json_number(o.boost_before / 1e3).c_str(),
+              json_number(o.boost_after / 1e3).c_str(), json_number(limit).c_str());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& m = rows[i].result.metrics;
+    std::printf("%s\"%s\": {\"t90_s\": %s, \"t90_over_limit\": %s, \"overshoot\": %s, \"settling_after_t90_s\": %s, "
+                "\"steady_state_error_kpa\": %s, \"oscillation\": %s, \"wastegate_travel\": %s, \"turbo_speed_peak_rad_s\": %s}",
+                i ? ", " : "", rows[i].name.c_str(), json_number(m.rise_time_90).c_str(), json_number(m.rise_time_90 / limit).c_str(),
+                json_number(m.overshoot).c_str(), json_number(m.settling_time - m.rise_time_90).c_str(),
+                json_number(m.steady_state_error / 1e3).c_str(), json_number(m.oscillation).c_str(), json_number(m.wastegate_travel).c_str(),
+                json_number(m.turbo_speed_peak).c_str());
+  }
+  std::printf("}}\n");
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  BoostStepOptions o;
+  o.engine_speed_rpm = 3000;
+  o.air_per_rev = 1.59e-3;
+  o.boost_before = 170e3;
+  o.boost_after = 210e3;
+  std::string out = ".", setpoint = "physical", boost = "imc";
+  bool json = false, all = false;
+  BoostTuning tuning;
+  BaselineTuning baseline_tuning;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool has = i + 1 < argc;
+    if (a == "--json") json = true;
+    else if (a == "--all") all = true;
+    else if (a == "--rpm" && has) o.engine_speed_rpm = std::atof(argv[++i]);
+    else if (a == "--load" && has) o.air_per_rev = std::atof(argv[++i]) * 1e-3;
+    else if (a == "--from" && has) o.boost_before = std::atof(argv[++i]) * 1e3;
+    else if (a == "--to" && has) o.boost_after = std::atof(argv[++i]) * 1e3;
+    else if (a == "--setpoint" && has) setpoint = argv[++i];
+    else if (a == "--boost" && has) boost = argv[++i];
+    else if (a == "--out" && has) out = argv[++i];
+    else if (a == "--tc-speed" && has) tuning.speed_time_constant = units::seconds(std::atof(argv[++i]));
+    else if (a == "--tc-boost" && has) tuning.boost_time_constant = units::seconds(std::atof(argv[++i]));
+    else if (a == "--kb" && has) tuning.speed_back_calculation = std::atof(argv[++i]);
+    else if (a == "--throttle-kp" && has) o.throttle.Kp = std::atof(argv[++i]);
+    else if (a == "--throttle-ti" && has) o.throttle.Ti = std::atof(argv[++i]);
+    else if (a == "--band" && has) tuning.inner_band = units::rad_per_s(std::atof(argv[++i]));
+    else if (a == "--pi" && has) tuning.speed_derivative = std::atoi(argv[++i]) == 0;
+    else if (a == "--tc-baseline" && has) baseline_tuning.closed_loop_time_constant = units::seconds(std::atof(argv[++i]));
+    else {
+      std::fprintf(stderr, "boost_step: unknown or incomplete option %s\n", a.c_str());
+      return 2;
+    }
+  }
+  const plant::MeanValueEngine engine;
+  BoostCalibrationOptions co;
+  co.identification_rpm = o.engine_speed_rpm;
+  co.identification_load = o.air_per_rev;  // 0: wide open, as the experiment
+  co.identification_from = o.boost_before;
+  co.identification_to = 0.5 * (o.boost_before + o.boost_after);
+  co.baseline_load = co.identification_load;
+  auto cal = calibrate_boost_controller(engine, o.plant.actuator, co);
+  if (!cal) {
+    std::fprintf(stderr, "boost_step: %s\n", cal.error().message.c_str());
+    return 1;
+  }
+  const auto& d = cal->dynamics;
+  if (!json) {
+    std::printf("calibration on the engine model:\n");
+    std::printf("  zero slope (4.16): N_max %.0f rad/s, Pi_max %.3f, exponent %.3f\n", cal->zero_slope.parameters.max_map_speed.value(),
+                cal->zero_slope.parameters.max_pressure_ratio, cal->zero_slope.parameters.exponent);
+    std::printf("  physical set point (4.13): c1 %.4g c2 %.4g c3 %.4g, speed error mean %.1f %%\n", cal->physical.parameters.c1,
+                cal->physical.parameters.c2, cal->physical.parameters.c3, 100 * cal->physical.speed_error.mean);
+    std::printf("  empirical compensator: %zu steady states, position error mean %.3f, max %.3f\n", cal->compensator_samples,
+                cal->compensator_fit.error.mean, cal->compensator_fit.error.max);
+    std::printf("  identified at %.0f rpm, %.2f g/rev: T_t %.3f s (L %.3f s, fit %.1f %%), K_p %.2f Pa/(rad/s), T_p %.3f s (fit %.1f %%)\n",
+                co.identification_rpm, co.identification_load * 1e3, d.speed.model.T, d.speed.model.L, d.speed.fit_percent,
+                d.boost.model.K, d.boost.model.T, d.boost.fit_percent);
+  }
+
+  // the physical limit, through the same servo from the steady position for the first request
+  const auto line = plant::load_line(engine, o.engine_speed_rpm * std::numbers::pi / 30.0, o.air_per_rev, co.positions);
+  const double x_before = plant::wastegate_for_boost(line, o.boost_before);
+  auto servo = design_wastegate_servo<double>(cal->models().actuator, tuning.servo);
+  auto limit = run_physical_limit(engine, *servo, x_before, o);
+  if (!limit) {
+    std::fprintf(stderr, "boost_step: %s\n", limit.error().message.c_str());
+    return 1;
+  }
+  const double t_limit = limit->metrics.rise_time_90;
+
+  std::vector<Row> rows;
+  auto run_cascade = [&](const std::string& name, auto tag) -> bool {
+    using C = typename decltype(tag)::type;
+    auto design = make_cascade<C>(*cal, tuning);
+    if (!design) {
+      std::fprintf(stderr, "boost_step: %s: %s\n", name.c_str(), design.error().message.c_str());
+      return false;
+    }
+    if (!json && rows.empty())
+      std::printf("  F_speed (4.42): Kp %.4g, Ti %.3g s, Td %.3g s for L %.3f s; F_boost K_I %.4g rad/s per Pa s\n", design->speed.Kp,
+                  design->speed.Ti, design->speed.Td, design->speed_delay, design->boost_integral_gain);
+    auto r = run_boost_step(engine, design->controller, o);
+    if (!r) {
+      std::fprintf(stderr, "boost_step: %s: %s\n", name.c_str(), r.error().message.c_str());
+      return false;
+    }
+    rows.push_back({name, std::move(*r)});
+    return true;
+  };
+  auto run_named = [&](const std::string& sp, const std::string& fb) -> bool {
+    const std::string name = "cascade " + sp + " + " + fb;
+    const bool integrator = fb == "integrator";
+    if (fb != "integrator" && fb != "imc") {
+      std::fprintf(stderr, "boost_step: --boost is integrator or imc\n");
+      return false;
+    }
+    if (sp == "physical")
+      return integrator ? run_cascade(name, std::type_identity<ThesisCascade<PhysicalSetpoint<double>, Integrator>>{})
+                        : run_cascade(name, std::type_identity<ThesisCascade<PhysicalSetpoint<double>, Imc>>{});
+    if (sp == "map")
+      return integrator ? run_cascade(name, std::type_identity<ThesisCascade<MapTable, Integrator>>{})
+                        : run_cascade(name, std::type_identity<ThesisCascade<MapTable, Imc>>{});
+    if (sp == "zero-slope")
+      return integrator ? run_cascade(name, std::type_identity<ThesisCascade<ZeroSlopeSetpoint<double>, Integrator>>{})
+                        : run_cascade(name, std::type_identity<ThesisCascade<ZeroSlopeSetpoint<double>, Imc>>{});
+    std::fprintf(stderr, "boost_step: --setpoint is physical, map or zero-slope\n");
+    return false;
+  };
+  if (!run_named(setpoint, boost)) return 1;
+  if (all)
+    for (const char* sp : {"physical", "map", "zero-slope"})
+      for (const char* fb : {"integrator", "imc"})
+        if ((sp != setpoint || fb != boost) && !run_named(sp, fb)) return 1;
+
+  auto baseline = make_baseline(*cal, baseline_tuning);
+  if (!baseline) {
+    std::fprintf(stderr, "boost_step: baseline: %s\n", baseline.error().message.c_str());
+    return 1;
+  }
+  if (!json) {
+    const double w = o.engine_speed_rpm * std::numbers::pi / 30.0;
+    std::printf("  baseline: table %.3f at %.0f kPa, %.3f at %.0f kPa; path K %.4g Pa, T1 %.3g s, T2 %.3g s (fit %.1f %%); PID Kp %.4g per kPa, Ti %.3g s, Td %.3g s\n",
+                cal->baseline_table(w, o.boost_before), o.boost_before / 1e3, cal->baseline_table(w, o.boost_after), o.boost_after / 1e3,
+                d.total.model.K, d.total.model.T1, d.total.model.T2, d.total.fit_percent, baseline->pid.Kp * 1e3, baseline->pid.Ti, baseline->pid.Td);
+  }
+  auto b = run_boost_step(engine, baseline->controller, o);
+  if (!b) {
+    std::fprintf(stderr, "boost_step: baseline: %s\n", b.error().message.c_str());
+    return 1;
+  }
+  rows.push_back({"baseline (table + PID)", std::move(*b)});
+
+  if (json) {
+    print_json(o, t_limit, rows);
+  } else {
+    std::printf("\nboost step %.0f -> %.0f kPa at %.0f rpm, %.2f g/rev; physical limit (wastegate shut): t90 %.3f s\n",
+                o.boost_before / 1e3, o.boost_after / 1e3, o.engine_speed_rpm, o.air_per_rev * 1e3, t_limit);
+    print_table(rows, t_limit);
+  }
+
+  const std::string stem = out + "/boost_step";
+  if (!rows.front().result.trace.write_csv(stem + ".csv") || !rows.back().result.trace.write_csv(stem + "_baseline.csv") ||
+      !limit->trace.write_csv(stem + "_limit.csv")) {
+    std::fprintf(stderr, "boost_step: cannot write %s.csv\n", stem.c_str());
+    return 1;
+  }
+  const double t0 = rows.front().result.step_time - 0.5;
+  const std::string xr = "set xrange [" + std::to_string(t0) + ":" + std::to_string(t0 + o.after + 0.5) + "]\n";
+  const bool png = examples::plot(
+      stem + ".gp",
+      "set terminal pngcairo size 1000,900\nset output '" + stem + ".png'\nset datafile separator ','\nset grid\n" + xr +
+          "set multiplot layout 3,1\nset xlabel 't [s]'\n"
+          "plot '" + stem + ".csv' using 1:($2/1000) with lines title 'boost, cascade [kPa]', '" + stem +
+          "_baseline.csv' using 1:($2/1000) with lines title 'boost, baseline', '" + stem +
+          "_limit.csv' using 1:($2/1000) with lines dt 2 title 'wastegate shut', '" + stem + ".csv' using 1:($3/1000) with lines title 'request'\n"
+          "plot '" + stem + ".csv' using 1:4 with lines title 'turbo speed, cascade [rad/s]', '' using 1:5 with lines title 'its reference', '" +
+          stem + "_baseline.csv' using 1:4 with lines title 'turbo speed, baseline'\n"
+          "plot '" + stem + ".csv' using 1:6 with lines title 'wastegate, cascade', '' using 1:7 with lines title 'its request', '" + stem +
+          "_baseline.csv' using 1:6 with lines title 'wastegate, baseline'\nunset multiplot\n");
+  if (!json) std::printf("\nwrote %s.csv, %s_baseline.csv, %s_limit.csv%s\n", stem.c_str(), stem.c_str(), stem.c_str(),
+                         png ? (" and " + stem + ".png").c_str() : "");
+  return 0;
+}

@@ -1,0 +1,119 @@
+// The boost controller of the thesis (Fig. 4.1), composed at compile time:
+//
+//   every N fast steps (the boost and speed loops, e.g. 10 ms):
+//     omega_ref = clamp(f1(p_ref, m_ref) + F_boost(p_ref - p_ic), 0, omega_max)   boost_loop.hpp
+//     u_wg      = f_turb^-1(F_speed(omega_ref - N_t), m_a, m_f)                    speed_controller.hpp
+//   every fast step (e.g. 1 ms):
+//     duty      = servo(u_wg, wastegate position sensor)                           wastegate_servo.hpp
+//
+// It is `Cascade<Every<N, Cascade<BoostLoop<F1, FBoost>, SpeedController<Comp>>>, Servo>` with
+// the signals routed from one bundle (ecu_signals.hpp), and two couplings the plain chain does
+// not have:
+//   - F_boost's conditional integrator (4.26) sees the position the speed loop commanded last;
+//   - until the servo has found its end stops (and in its fault state), the speed loop is held
+//     at the open wastegate and F_boost at zero correction, so that the loops start bumplessly
+//     when the servo starts to follow.
+//
+// Swapping a method is a change of one type:
+//   BoostController<PhysicalSetpoint<float>, ConditionalIntegrator<float>, EmpiricalCompensator<float>>
+//   BoostController<ZeroSlopeSetpoint<float>, Pid<float, units::si::pressure, units::si::angular_velocity>,
+//                   PhysicalCompensator<float, SquareRootTurbine<float>>>
+// Run time: a plain value (trivially copyable when its blocks are), noexcept step, no heap, no
+// virtual call. Any input gives a duty within the servo's PWM limits and a position request in
+// [0, 1] (each block holds or limits on a non-finite input).
+#pragma once
+
+#include <cstdint>
+
+#include "spool/block.hpp"
+#include "spool/cascade/boost_loop.hpp"
+#include "spool/cascade/ecu_signals.hpp"
+#include "spool/compose/cascade.hpp"
+#include "spool/compose/every.hpp"
+#include "spool/control/speed_controller.hpp"
+#include "spool/servo/wastegate_servo.hpp"
+
+namespace spool {
+
+template <class Setpoint, class Correction, Compensator Comp, class Servo = WastegateServo<typename Setpoint::scalar>,
+          std::uint32_t N = 10, class Signals = EcuSignals<typename Setpoint::scalar>>
+  requires(detail::check_ecu_signals<Signals, typename Setpoint::scalar>())
+class BoostController {
+ public:
+  using scalar = typename Setpoint::scalar;
+  using boost_loop_type = BoostLoop<Setpoint, Correction>;
+  using speed_loop_type = SpeedController<Comp>;
+  using slow_loops_type = Every<N, Cascade<boost_loop_type, speed_loop_type>>;
+  using chain_type = Cascade<slow_loops_type, Servo>;
+  using servo_type = Servo;
+  using input = Signals;
+  static constexpr std::uint32_t slow_divider = N;
+
+  struct output {
+    scalar duty;                                              ///< to the wastegate motor's PWM
+    units::Ratio<scalar> wastegate_request;                   ///< u_wg from f_turb^-1, 0 closed
+    units::AngularVelocity<scalar> turbo_speed_reference;     ///< omega_ref
+    units::AngularVelocity<scalar> turbo_speed_feedforward;   ///< omega_ff = f1(...)
+    units::AngularVelocity<scalar> turbo_speed_correction;    ///< omega_comp = F_boost(...)
+    units::AngularVelocity<scalar> virtual_speed;             ///< f_turb(u_wg): F_speed's output as realised
+    CompensatorSaturation saturation;                         ///< where f_turb^-1 limited u_wg
+    bool at_ceiling;                                          ///< the overspeed ceiling cut omega_ref
+    ServoMode servo_mode;
+    std::uint16_t servo_status;
+  };
+
+  BoostController() noexcept = default;
+  BoostController(const boost_loop_type& boost_loop, const speed_loop_type& speed_loop, const Servo& servo) noexcept
+      : chain_(slow_loops_type(cascade(boost_loop, speed_loop)), servo) {}
+
+  [[nodiscard]] output step(const input& s) noexcept {
+    const CompensatorInput<scalar> op{s.air_flow, s.fuel_flow, s.ambient_pressure, s.ambient_temperature};
+    auto& slow = chain_.outer().block();
+    if (chain_.inner().mode() != ServoMode::running) {
+      slow.inner().reset(units::Ratio<scalar>::from_value(scalar(1)), op);
+      slow.outer().reset_correction();
+      last_position_ = scalar(1);
+    }
+    typename chain_type::input in{};
+    in.outer.outer.request = {s.boost_pressure_request, s.air_flow_request, s.ambient_pressure, s.ambient_temperature};
+    in.outer.outer.boost_pressure = s.boost_pressure;
+    in.outer.outer.wastegate_position = units::Ratio<scalar>::from_value(last_position_);
+    in.outer.outer.turbo_speed = s.turbo_speed;
+    in.outer.inner.measurement = s.turbo_speed;
+    in.outer.inner.operating_point = op;
+    in.inner.raw_position = s.wastegate_raw_position;
+    const auto y = chain_.step(in);
+    const auto& loops = y.outer;
+    last_position_ = loops.inner.position.value();
+    return {y.inner.duty,
+            loops.inner.position,
+            loops.outer.turbo_speed_reference,
+            loops.outer.feedforward,
+            loops.outer.correction,
+            loops.inner.virtual_speed,
+            loops.inner.saturation,
+            loops.outer.at_ceiling,
+            y.inner.mode,
+            y.inner.status};
+  }
+
+  void reset() noexcept {
+    chain_.reset();
+    last_position_ = scalar(1);
+  }
+
+  static constexpr auto& reference_of(input& in) noexcept { return in.boost_pressure_request; }
+  static constexpr const scalar& command_of(const output& out) noexcept { return out.duty; }
+
+  /// Whether the last step ran the slow loops (the boost and speed loops).
+  [[nodiscard]] bool slow_loops_ran() const noexcept { return chain_.outer().ran(); }
+  [[nodiscard]] const boost_loop_type& boost_loop() const noexcept { return chain_.outer().block().outer(); }
+  [[nodiscard]] const speed_loop_type& speed_loop() const noexcept { return chain_.outer().block().inner(); }
+  [[nodiscard]] const Servo& servo() const noexcept { return chain_.inner(); }
+
+ private:
+  chain_type chain_{};
+  scalar last_position_{1};
+};
+
+}  // namespace spool

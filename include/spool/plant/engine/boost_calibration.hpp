@@ -1,0 +1,144 @@
+// What the boost controller is calibrated from, measured on the engine model as it would be
+// on an engine in a test cell (section 5.13): its compressor's map, steady states at a constant
+// air mass per revolution (the throttle holding the load while the wastegate sets the boost),
+// and wastegate steps for the identification of T_t and T_p. Design time (simulation).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "spool/control/pid.hpp"
+#include "spool/expected.hpp"
+#include "spool/maps/map_data.hpp"
+#include "spool/plant/engine/engine_experiments.hpp"
+#include "spool/plant/engine/engine_simulator.hpp"
+#include "spool/plant/engine/steady_state.hpp"
+#include "spool/turbo/corrected.hpp"
+
+namespace spool::plant {
+
+/// The map of the engine's compressor (its basic ellipse and efficiency models) at the
+/// reference conditions: `lines` speed lines up to `max_speed` (rad/s, corrected), each from
+/// its zero-slope point (no flow, the top of the ellipse) to a pressure ratio of 1.05 or the
+/// choke side, `points` points per line.
+[[nodiscard]] inline CompressorMap compressor_map_of(const MeanValueEngine& engine, double max_speed, int lines = 8, int points = 12) {
+  const auto& c = engine.compressor();
+  const auto& eta = engine.compressor_efficiency();
+  CompressorMap map;
+  map.source = "the engine model's compressor";
+  const double p = map.reference.pressure.value(), t = map.reference.temperature.value();
+  const double k = c.gas.isentropic_exponent(), cp = c.gas.cp().value();
+  for (int i = 1; i <= lines; ++i) {
+    const double w = max_speed * static_cast<double>(i) / lines;
+    const double nd = w / (2.0 * std::numbers::pi) * c.diameter.value();
+    // the top of the ellipse: Psi = k2 in (3.7), Psi = c_p T (Pi^k - 1) / (N D)^2
+    const double pi_top = std::pow(1.0 + c.k2 * nd * nd / (cp * t), 1.0 / k);
+    CompressorSpeedLine line{units::rad_per_s(w), {}};
+    for (int j = 0; j < points; ++j) {
+      const double pi = pi_top - (pi_top - std::min(1.05, 0.5 * (1.0 + pi_top))) * static_cast<double>(j) / (points - 1);
+      const double m = c.mass_flow(units::Pressure<double>::from_value(p), units::Temperature<double>::from_value(t),
+                                   units::AngularVelocity<double>::from_value(w), pi)
+                           .value();
+      line.points.push_back({units::kg_per_s(j == 0 ? 1e-4 : m), pi, eta.efficiency_at(m, pi)});
+    }
+    map.lines.push_back(std::move(line));
+  }
+  return map;
+}
+
+/// A steady state at constant load: the throttle that gives `air_per_rev` at this wastegate
+/// position (bisection; the air rises with the throttle), or wide open if `air_per_rev` <= 0.
+struct LoadPoint {
+  double engine_speed, wastegate, throttle;
+  double boost_pressure, turbo_speed, air_flow, fuel_flow, air_per_rev;
+};
+
+[[nodiscard]] inline Expected<LoadPoint> steady_state_at_load(const MeanValueEngine& engine, double engine_speed, double air_per_rev,
+                                                              double wastegate, double lambda = 1.0) {
+  EngineInput u;
+  u.engine_speed = engine_speed;
+  u.wastegate = wastegate;
+  u.lambda = lambda;
+  u.throttle = 100.0;
+  auto top = steady_state(engine, u);
+  if (!top) return top.error();
+  EngineOperatingPoint op = *top;
+  if (air_per_rev > 0) {
+    if (top->signals.air_per_rev < air_per_rev)
+      return make_error(Errc::invalid_argument, "steady_state_at_load: the load is out of reach at this wastegate position");
+    double lo = 0.0, hi = 100.0;
+    for (int i = 0; i < 50; ++i) {
+      u.throttle = 0.5 * (lo + hi);
+      auto s = steady_state(engine, u);
+      if (!s) return s.error();
+      (s->signals.air_per_rev < air_per_rev ? lo : hi) = u.throttle;
+      op = *s;
+    }
+  }
+  return LoadPoint{engine_speed, wastegate, u.throttle, op.state[p_ic], op.state[w_tc],
+                   op.signals.w_compressor, op.signals.w_fuel, op.signals.air_per_rev};
+}
+
+/// The steady states at each wastegate position of `positions` where the load is reachable.
+[[nodiscard]] inline std::vector<LoadPoint> load_line(const MeanValueEngine& engine, double engine_speed, double air_per_rev,
+                                                      const std::vector<double>& positions, double lambda = 1.0) {
+  std::vector<LoadPoint> v;
+  for (double x : positions)
+    if (auto p = steady_state_at_load(engine, engine_speed, air_per_rev, x, lambda)) v.push_back(*p);
+  return v;
+}
+
+/// The wastegate position that gives `boost` on a load line (linear interpolation between its
+/// points; the boost falls as the wastegate opens), clamped to the line's ends.
+[[nodiscard]] inline double wastegate_for_boost(const std::vector<LoadPoint>& line, double boost) {
+  if (line.empty()) return 1.0;
+  if (boost >= line.front().boost_pressure) return line.front().wastegate;
+  for (std::size_t i = 1; i < line.size(); ++i)
+    if (boost >= line[i].boost_pressure) {
+      const auto& a = line[i - 1];
+      const auto& b = line[i];
+      return a.wastegate + (b.wastegate - a.wastegate) * (boost - a.boost_pressure) / (b.boost_pressure - a.boost_pressure);
+    }
+  return line.back().wastegate;
+}
+
+/// A wastegate-position step from the steady state at `air_per_rev` and `from`: the record the
+/// identification of (5.1) and (5.2) takes, sampled every `sample_time`. The throttle stays
+/// where that steady state has it (the turbo's own dynamics, as in the step tests of Table 5.1),
+/// unless `hold_load`, when a PI on the air flow moves it to keep the load (its own dynamics
+/// then enter the record).
+[[nodiscard]] inline Expected<EngineRecord> wastegate_step_at_load(const MeanValueEngine& engine, double engine_speed, double air_per_rev,
+                                                                   double from, double to, double before, double after,
+                                                                   double sample_time = 0.01, bool hold_load = false,
+                                                                   PidParameters throttle = {110.0, 0.05, 0.0}) {
+  auto start = steady_state_at_load(engine, engine_speed, air_per_rev, from);
+  if (!start) return make_error(start.error().code, "wastegate_step_at_load: " + start.error().message);
+  auto pid = design_pid<double>(throttle, PidOptions{units::seconds(sample_time), 0.1, 0.0, 100.0, false, 1.0});
+  if (!pid) return make_error(pid.error().code, "wastegate_step_at_load: " + pid.error().message);
+  pid->reset(units::Ratio<double>::from_value(start->throttle));
+  EngineInput u;
+  u.engine_speed = engine_speed;
+  u.wastegate = from;
+  u.throttle = start->throttle;
+  auto op = steady_state(engine, u);
+  if (!op) return op.error();
+  EngineSimulator sim(engine);
+  sim.set_state(op->state);
+  const double air_flow = air_per_rev * engine_speed / (2.0 * std::numbers::pi);
+  EngineRecord r;
+  const auto n_before = static_cast<std::size_t>(before / sample_time + 0.5);
+  const auto n = n_before + static_cast<std::size_t>(after / sample_time + 0.5);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k == n_before) u.wastegate = to;
+    if (hold_load && air_per_rev > 0)
+      u.throttle = pid->step({units::Ratio<double>::from_value(air_flow), units::Ratio<double>::from_value(sim.signals().w_compressor)}).u.value();
+    sim.advance(u, sample_time);
+    r.append(sim, u);
+  }
+  return r;
+}
+
+}  // namespace spool::plant

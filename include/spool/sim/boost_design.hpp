@@ -1,0 +1,159 @@
+// The boost controllers of the thesis and the baseline, calibrated on the engine model and
+// designed from what was identified on it, as an engineer would with a test cell. Design time.
+//
+//   1. the compressor's map (compressor_map_of): the set points' data. Zero slope (4.16) from
+//      its zero-slope points, the physical set point (4.13) by least squares on it, the look-up
+//      set point (4.14) from the compressor model on a grid;
+//   2. steady states at constant loads and engine speeds (load_line): the empirical
+//      compensator (4.33)-(4.36) fitted on them, and the baseline's wastegate table;
+//   3. a wastegate step at the experiment's operating point (wastegate_step_at_load), from
+//      which (5.1), (5.2) and (5.3) are identified;
+//   4. design_boost_controller() and design_baseline_controller() from those models.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "spool/cascade/baseline_controller.hpp"
+#include "spool/cascade/design_boost_controller.hpp"
+#include "spool/compensator/fit_empirical_compensator.hpp"
+#include "spool/ident/process_models.hpp"
+#include "spool/plant/engine/boost_calibration.hpp"
+#include "spool/plant/engine/turbocharged_engine.hpp"
+#include "spool/setpoint/map_setpoint.hpp"
+#include "spool/setpoint/physical_setpoint.hpp"
+#include "spool/setpoint/zero_slope_setpoint.hpp"
+
+namespace spool::sim {
+
+/// Where the controller is calibrated and its models identified.
+struct BoostCalibrationOptions {
+  std::vector<double> engine_speeds_rpm{1500, 2000, 3000, 4000, 5000};  ///< of the steady states
+  std::vector<double> loads{0.9e-3, 1.1e-3, 1.3e-3, 1.5e-3, 1.7e-3};    ///< kg/rev, of the compensator's steady states
+  std::vector<double> positions{0.0, 0.03, 0.06, 0.1, 0.15, 0.2, 0.3, 0.45, 0.6};
+  double identification_rpm = 3000;       ///< the operating point of the identification step
+  double identification_load = 1.59e-3;   ///< kg/rev; 0: the throttle wide open
+  double identification_from = 170e3;     ///< Pa: the step from the wastegate for this boost...
+  double identification_to = 190e3;       ///< ...to the one for this
+  double baseline_load = 1.59e-3;         ///< kg/rev, the load the baseline's table is calibrated at; 0: wide open
+  double speed_ceiling_fraction = 0.95;   ///< of the turbo's speed limit
+};
+
+inline constexpr std::size_t baseline_speeds = 8, baseline_boosts = 10;
+using BaselineTable = Table2D<double, baseline_speeds, baseline_boosts>;
+using MapTable = MapSetpoint<double, 12, 12>;
+
+struct BoostCalibration {
+  plant::ElectricActuatorParameters actuator;
+  units::AngularVelocity<double> ceiling;
+  CompressorMap map;
+  ZeroSlopeEstimate zero_slope;
+  PhysicalSetpointFit physical;
+  MapTable map_setpoint;
+  EmpiricalCompensatorFit compensator_fit;
+  std::size_t compensator_samples = 0;
+  BoostDynamics dynamics;
+  BaselineTable baseline_table;
+
+  [[nodiscard]] BoostPlantModels models() const {
+    return {dynamics.speed.model, dynamics.boost.model,
+            ActuatorMotor{actuator.gain, units::seconds(actuator.time_constant), units::seconds(actuator.delay)}};
+  }
+};
+
+[[nodiscard]] inline Expected<BoostCalibration> calibrate_boost_controller(const plant::MeanValueEngine& engine,
+                                                                           const plant::ElectricActuatorParameters& actuator,
+                                                                           const BoostCalibrationOptions& o = {}) {
+  const std::string fn = "calibrate_boost_controller: ";
+  const double limit = engine.parameters().turbo_speed_limit;
+  BoostCalibration c;
+  c.actuator = actuator;
+  c.ceiling = units::rad_per_s(o.speed_ceiling_fraction * limit);
+  c.map = plant::compressor_map_of(engine, limit);
+  auto zs = estimate_zero_slope_exponent(c.map);
+  if (!zs) return make_error(zs.error().code, fn + zs.error().message);
+  c.zero_slope = *zs;
+  auto ph = fit_physical_setpoint(c.map);
+  if (!ph) return make_error(ph.error().code, fn + ph.error().message);
+  c.physical = *ph;
+  const auto& comp = engine.compressor();
+  const ReferenceConditions ref;
+  auto corrected_flow = [&](double n, double pi) {
+    return comp.mass_flow(ref.pressure, ref.temperature, units::rad_per_s(n * limit), pi).value();
+  };
+  auto table = make_map_setpoint<double, 12, 12>(corrected_flow, units::rad_per_s(limit), ref.pressure, ref.temperature,
+                                                 MapSetpointGrid{1.0, 3.2, 0.0, 0.24, 1.3}, c.ceiling);
+  if (!table) return make_error(table.error().code, fn + table.error().message);
+  c.map_setpoint = *table;
+
+  std::vector<EmpiricalCompensatorSample> samples;
+  for (double rpm : o.engine_speeds_rpm)
+    for (double load : o.loads)
+      for (const auto& p : plant::load_line(engine, rpm * std::numbers::pi / 30.0, load, o.positions))
+        samples.push_back({p.wastegate, units::kg_per_s(p.air_flow), units::rad_per_s(p.turbo_speed)});
+  c.compensator_samples = samples.size();
+  auto fit = fit_empirical_compensator(samples);
+  if (!fit) return make_error(fit.error().code, fn + fit.error().message);
+  c.compensator_fit = *fit;
+
+  const double w_id = o.identification_rpm * std::numbers::pi / 30.0;
+  const auto id_line = plant::load_line(engine, w_id, o.identification_load, o.positions);
+  if (id_line.size() < 2) return make_error(Errc::invalid_argument, fn + "the identification load is out of reach at its engine speed");
+  const double x0 = plant::wastegate_for_boost(id_line, o.identification_from), x1 = plant::wastegate_for_boost(id_line, o.identification_to);
+  auto rec = plant::wastegate_step_at_load(engine, w_id, o.identification_load, x0, x1, 1.0, 4.0, 0.01);
+  if (!rec) return make_error(rec.error().code, fn + rec.error().message);
+  // from just before the step: the identified models start at rest
+  const auto from = static_cast<std::ptrdiff_t>(90);
+  auto tail = [&](const std::vector<double>& v) { return plant::deviation(std::vector<double>(v.begin() + from, v.end())); };
+  auto dyn = identify_boost_dynamics(tail(rec->wastegate), tail(rec->turbo_speed), tail(rec->boost_pressure), units::ms(10.0));
+  if (!dyn) return make_error(dyn.error().code, fn + dyn.error().message);
+  c.dynamics = *dyn;
+
+  // the baseline's table: the steady wastegate position for each engine speed and boost request
+  std::array<double, baseline_speeds> rpms{};
+  std::array<double, baseline_boosts> boosts{};
+  std::array<std::array<double, baseline_boosts>, baseline_speeds> z{};
+  for (std::size_t i = 0; i < baseline_speeds; ++i) rpms[i] = (1500.0 + 500.0 * static_cast<double>(i)) * std::numbers::pi / 30.0;
+  for (std::size_t j = 0; j < baseline_boosts; ++j) boosts[j] = 100e3 + 20e3 * static_cast<double>(j);
+  for (std::size_t i = 0; i < baseline_speeds; ++i) {
+    const auto line = plant::load_line(engine, rpms[i], o.baseline_load, o.positions);
+    for (std::size_t j = 0; j < baseline_boosts; ++j) z[i][j] = line.empty() ? 1.0 : plant::wastegate_for_boost(line, boosts[j]);
+  }
+  auto bt = make_table2d<double, baseline_speeds, baseline_boosts>(rpms, boosts, z, Extrapolation::clamp);
+  if (!bt) return make_error(bt.error().code, fn + bt.error().message);
+  c.baseline_table = *bt;
+  return c;
+}
+
+/// The set point f1 of type F from the calibration.
+template <class F>
+[[nodiscard]] Expected<F> make_setpoint(const BoostCalibration& c) {
+  if constexpr (std::is_same_v<F, ZeroSlopeSetpoint<double>>) return design_zero_slope_setpoint<double>(c.zero_slope.parameters, c.ceiling);
+  else if constexpr (std::is_same_v<F, PhysicalSetpoint<double>>) return design_physical_setpoint<double>(c.physical.parameters, c.ceiling);
+  else {
+    static_assert(std::is_same_v<F, MapTable>, "make_setpoint: ZeroSlopeSetpoint, PhysicalSetpoint or the calibration's MapTable");
+    return c.map_setpoint;
+  }
+}
+
+/// A cascade of the given types, designed from the calibration.
+template <class Controller>
+[[nodiscard]] Expected<BoostControllerDesign<Controller>> make_cascade(const BoostCalibration& c, BoostTuning t) {
+  auto f1 = make_setpoint<typename Controller::boost_loop_type::setpoint_type>(c);
+  if (!f1) return f1.error();
+  auto comp = design_empirical_compensator<double>(c.compensator_fit.parameters);
+  if (!comp) return comp.error();
+  t.speed_ceiling = c.ceiling;
+  return design_boost_controller<Controller>(*f1, *comp, c.models(), t);
+}
+
+using Baseline = BaselineController<double, baseline_speeds, baseline_boosts>;
+
+[[nodiscard]] inline Expected<BaselineDesign<Baseline>> make_baseline(const BoostCalibration& c, const BaselineTuning& t) {
+  return design_baseline_controller<Baseline>(c.baseline_table, c.dynamics.total.model, c.models().actuator, t);
+}
+
+}  // namespace spool::sim

@@ -1,0 +1,272 @@
+#include "spool/cascade/baseline_controller.hpp"
+#include "spool/cascade/boost_controller.hpp"
+#include "spool/cascade/design_boost_controller.hpp"
+#include "spool/compensator/empirical_compensator.hpp"
+#include "spool/compensator/physical_compensator.hpp"
+#include "spool/plant/electric_actuator.hpp"
+#include "spool/setpoint/map_setpoint.hpp"
+#include "spool/setpoint/physical_setpoint.hpp"
+#include "spool/setpoint/zero_slope_setpoint.hpp"
+
+#include "compensator/test_compensators.hpp"
+#include "support/allocation_guard.hpp"
+#include "support/sequences.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <type_traits>
+
+using namespace spool;
+
+namespace {
+template <class T> using Imc = Pid<T, units::si::pressure, units::si::angular_velocity>;
+template <class T> using ThesisController = BoostController<ZeroSlopeSetpoint<T>, ConditionalIntegrator<T>, EmpiricalCompensator<T>>;
+
+// Swapping a method is a change of one type; each composition is a block and a plain value.
+static_assert(assert_block<ThesisController<float>>());
+static_assert(assert_block<BoostController<PhysicalSetpoint<double>, Imc<double>, PhysicalCompensator<double>>>());
+static_assert(assert_block<BoostController<MapSetpoint<float, 8, 8>, Imc<float>, EmpiricalCompensator<float>>>());
+static_assert(std::is_trivially_copyable_v<ThesisController<float>>);
+static_assert(std::is_trivially_copyable_v<BoostController<PhysicalSetpoint<double>, Imc<double>, EmpiricalCompensator<double>>>);
+// (With PhysicalCompensator it is not: its wastegate orifice keeps a Gas<T>, whose R is a quantity.)
+static_assert(std::is_trivially_copyable_v<BaselineController<float, 4, 5>>);
+static_assert(assert_block<BaselineController<double, 4, 5>>());
+
+constexpr double w_max = 20000.0, pi_max = 3.0, exponent = 2.0, t_ref = 298.0, ceiling = 18000.0;
+
+template <class T>
+ZeroSlopeSetpoint<T> zero_slope() {
+  return design_zero_slope_setpoint<T>({units::rad_per_s(w_max), pi_max, units::kelvin(t_ref), exponent}, units::rad_per_s(ceiling)).value();
+}
+// (4.16), written out: N = N_max ((Pi - 1) / (Pi_max - 1))^(1/e) sqrt(T_01 / T_ref)
+double zero_slope_speed(double p_ref, double p01, double t01) {
+  return w_max * std::pow((p_ref / p01 - 1) / (pi_max - 1), 1 / exponent) * std::sqrt(t01 / t_ref);
+}
+
+template <class T>
+typename BoostLoop<ZeroSlopeSetpoint<T>, ConditionalIntegrator<T>>::input loop_input(double p_ref, double p, double u_wg, double n_t) {
+  typename BoostLoop<ZeroSlopeSetpoint<T>, ConditionalIntegrator<T>>::input in{};
+  in.request = {units::Pressure<T>::from_value(T(p_ref)), units::MassFlow<T>::from_value(T(0.1)),
+                units::Pressure<T>::from_value(T(100e3)), units::Temperature<T>::from_value(T(298))};
+  in.boost_pressure = units::Pressure<T>::from_value(T(p));
+  in.wastegate_position = units::Ratio<T>::from_value(T(u_wg));
+  in.turbo_speed = units::AngularVelocity<T>::from_value(T(n_t));
+  return in;
+}
+
+const ActuatorMotor motor{16.0, units::ms(20.0), units::ms(2.0)};
+}  // namespace
+
+TEST_CASE("the boost loop adds F_boost to the set point and limits the sum to the overspeed ceiling", "[cascade][boost_loop]") {
+  const double ki = 0.05, ts = 0.01;
+  auto f_boost = design_conditional_integrator<double>({units::seconds(ts), ki, 5, 0.005, -4000.0, 4000.0}).value();
+  BoostLoop<ZeroSlopeSetpoint<double>, ConditionalIntegrator<double>> loop(zero_slope<double>(), f_boost, units::rad_per_s(ceiling));
+  // two samples at 180 kPa requested, 170 kPa measured, the wastegate half open: K_I Ts e each
+  double correction = 0;
+  for (int k = 0; k < 2; ++k) {
+    const auto y = loop.step(loop_input<double>(180e3, 170e3, 0.5, 10000.0));
+    correction += ki * ts * 10e3;
+    CHECK(y.feedforward.value() == Approx(zero_slope_speed(180e3, 100e3, 298.0)).epsilon(1e-12));
+    CHECK(y.correction.value() == Approx(correction).epsilon(1e-12));
+    CHECK(y.turbo_speed_reference.value() == Approx(zero_slope_speed(180e3, 100e3, 298.0) + correction).epsilon(1e-12));
+    CHECK_FALSE(y.at_ceiling);
+  }
+  // a request the ceiling cuts: the reference is the ceiling
+  const auto y = loop.step(loop_input<double>(290e3, 170e3, 0.5, 10000.0));
+  CHECK(y.turbo_speed_reference.value() == ceiling);
+  CHECK(y.at_ceiling);
+}
+
+TEST_CASE("F_boost integrates only while the speed loop has settled near its reference", "[cascade][boost_loop]") {
+  const double ki = 0.05, ts = 0.01, band = 200.0;
+  auto f_boost = design_conditional_integrator<double>({units::seconds(ts), ki, 5, 0.005, -4000.0, 4000.0}).value();
+  BoostLoop<ZeroSlopeSetpoint<double>, ConditionalIntegrator<double>> loop(zero_slope<double>(), f_boost, units::rad_per_s(ceiling),
+                                                                          units::rad_per_s(band));
+  const double ff = zero_slope_speed(180e3, 100e3, 298.0);
+  // the turbo 1000 rad/s short of its reference: held
+  for (int k = 0; k < 5; ++k) CHECK(loop.step(loop_input<double>(180e3, 170e3, 0.5, ff - 1000.0)).correction.value() == 0.0);
+  // within the band: integrates
+  CHECK(loop.step(loop_input<double>(180e3, 170e3, 0.5, ff - 100.0)).correction.value() == Approx(ki * ts * 10e3));
+  // the reset of (4.26) still acts while held: the wastegate shut and the boost short for 5 samples
+  for (int k = 0; k < 5; ++k) (void)loop.step(loop_input<double>(180e3, 170e3, 0.0, ff - 1000.0));
+  CHECK(loop.step(loop_input<double>(180e3, 170e3, 0.0, ff - 1000.0)).correction.value() == 0.0);
+}
+
+TEST_CASE("an IMC F_boost at the ceiling does not wind up", "[cascade][boost_loop][imc]") {
+  // PI: Kp = 0.1 rad/s per Pa, Ti = 0.5 s; a request far above what the ceiling allows for 2 s
+  auto pid = design_pid<double, units::si::pressure, units::si::angular_velocity>(
+                 {0.1, 0.5, 0.0}, PidOptions{units::ms(10.0), 0.1, -4000.0, 4000.0, false, 1.0})
+                 .value();
+  BoostLoop<ZeroSlopeSetpoint<double>, Imc<double>> loop(zero_slope<double>(), pid, units::rad_per_s(ceiling));
+  using In = BoostLoop<ZeroSlopeSetpoint<double>, Imc<double>>::input;
+  auto in = [](double p_ref, double p) {
+    In x{};
+    x.request = {units::kPa(p_ref / 1e3), units::kg_per_s(0.1), units::kPa(100.0), units::kelvin(298.0)};
+    x.boost_pressure = units::kPa(p / 1e3);
+    x.turbo_speed = units::rad_per_s(0.0);
+    return x;
+  };
+  for (int k = 0; k < 200; ++k) CHECK(loop.step(in(270e3, 200e3)).turbo_speed_reference.value() == ceiling);
+  // told what was applied (ceiling - ff < 0), the integrator is back-calculated below it, not
+  // wound up to the +4000 of its own limit
+  CHECK(loop.correction().integrator() <= ceiling - zero_slope_speed(270e3, 100e3, 298.0));
+  const auto y = loop.step(in(200e3, 200e3));
+  CHECK(y.turbo_speed_reference.value() < ceiling);
+}
+
+namespace {
+template <class T>
+ThesisController<T> thesis_controller() {
+  BoostPlantModels m{{-5e4, 0.5, 0.0}, {15.0, 0.1, 0.0}, motor};
+  BoostTuning t;
+  t.speed_ceiling = units::rad_per_s(ceiling);
+  auto comp = design_empirical_compensator<T>(test::empirical_compensator).value();
+  return design_boost_controller<ThesisController<T>>(zero_slope<T>(), comp, m, t).value().controller;
+}
+
+template <class T>
+EcuSignals<T> signals(double p_ref, double p, double n_t, double raw) {
+  EcuSignals<T> s{};
+  s.boost_pressure_request = units::Pressure<T>::from_value(T(p_ref));
+  s.air_flow_request = units::MassFlow<T>::from_value(T(0.08));
+  s.boost_pressure = units::Pressure<T>::from_value(T(p));
+  s.turbo_speed = units::AngularVelocity<T>::from_value(T(n_t));
+  s.air_flow = units::MassFlow<T>::from_value(T(0.08));
+  s.fuel_flow = units::MassFlow<T>::from_value(T(0.08 / 14.7));
+  s.ambient_pressure = units::Pressure<T>::from_value(T(100e3));
+  s.ambient_temperature = units::Temperature<T>::from_value(T(298));
+  s.wastegate_raw_position = T(raw);
+  s.engine_speed = units::AngularVelocity<T>::from_value(T(314.0));
+  return s;
+}
+}  // namespace
+
+TEMPLATE_TEST_CASE("until the servo has found its stops the loops wait at the open wastegate, then run every tenth step",
+                   "[cascade][boost_controller]", float, double) {
+  auto c = thesis_controller<TestType>();
+  WastegateServo<TestType> alone = c.servo();  // the same servo, stepped on its own
+  plant::ElectricActuator actuator;
+  long k = 0;
+  for (; k < 10000 && c.servo().mode() == ServoMode::searching; ++k) {
+    const double raw = actuator.sensor();
+    const auto y = c.step(signals<TestType>(180e3, 120e3, 8000.0, raw));
+    const auto a = alone.step({units::Ratio<TestType>::from_value(TestType(1)), TestType(raw)});
+    if (a.mode == ServoMode::searching) REQUIRE(y.duty == a.duty);  // the controller is its servo while it searches
+    CHECK(y.turbo_speed_correction.value() == TestType(0));
+    actuator.step(static_cast<double>(y.duty), 1e-3);
+  }
+  REQUIRE(c.servo().mode() == ServoMode::running);
+  int ran = 0;
+  for (int j = 0; j < 100; ++j) {
+    const double raw = actuator.sensor();
+    const auto y = c.step(signals<TestType>(180e3, 170e3, 12000.0, raw));
+    ran += c.slow_loops_ran();
+    CHECK(y.servo_mode == ServoMode::running);
+    actuator.step(static_cast<double>(y.duty), 1e-3);
+  }
+  CHECK(ran == 10);
+}
+
+TEMPLATE_TEST_CASE("the composed controller steps without allocating and stays in its limits for any input",
+                   "[cascade][boost_controller][hostile][alloc]", float, double) {
+  using T = TestType;
+  auto c = thesis_controller<T>();
+  plant::ElectricActuator actuator;
+  for (long k = 0; k < 10000 && c.servo().mode() == ServoMode::searching; ++k) {
+    const auto y = c.step(signals<T>(180e3, 120e3, 8000.0, actuator.sensor()));
+    actuator.step(static_cast<double>(y.duty), 1e-3);
+  }
+  REQUIRE(c.servo().mode() == ServoMode::running);
+  const auto hostile = test::hostile_values<T>();
+  const auto random = test::uniform_sequence(4000, -2.0, 3.0, 11);
+  test::AllocationGuard guard;
+  bool in_limits = true;
+  for (std::size_t k = 0; k < random.size(); ++k) {
+    auto s = signals<T>(100e3 + 1e5 * random[k], 1e5 * (1 + random[(k + 1) % random.size()]), 1e4 * random[(k + 2) % random.size()],
+                        0.5 + 0.3 * random[(k + 3) % random.size()]);
+    const T h = hostile[k % hostile.size()];
+    switch (k % 6) {
+      case 0: s.boost_pressure = units::Pressure<T>::from_value(h); break;
+      case 1: s.turbo_speed = units::AngularVelocity<T>::from_value(h); break;
+      case 2: s.air_flow = units::MassFlow<T>::from_value(h); break;
+      case 3: s.wastegate_raw_position = h; break;
+      case 4: s.boost_pressure_request = units::Pressure<T>::from_value(h); break;
+      default: s.ambient_temperature = units::Temperature<T>::from_value(h); break;
+    }
+    const auto y = c.step(s);
+    const T w = y.turbo_speed_reference.value(), u = y.wastegate_request.value();
+    in_limits = in_limits && std::isfinite(y.duty) && y.duty >= T(0) && y.duty <= T(1) && std::isfinite(u) && u >= T(0) &&
+                u <= T(1) && std::isfinite(w) && w >= T(0) && w <= T(ceiling);
+  }
+  CHECK(guard.allocations() == 0);
+  CHECK(in_limits);
+}
+
+TEST_CASE("design_boost_controller derives every gain by the IMC rules and names bad models", "[cascade][design]") {
+  using C = BoostController<ZeroSlopeSetpoint<double>, Imc<double>, EmpiricalCompensator<double>>;
+  const auto comp = design_empirical_compensator<double>(test::empirical_compensator).value();
+  BoostPlantModels m{{-5e4, 0.5, 0.02}, {15.0, 0.1, 0.0}, motor};
+  BoostTuning t;
+  t.speed_ceiling = units::rad_per_s(ceiling);
+  const auto d = design_boost_controller<C>(zero_slope<double>(), comp, m, t).value();
+  // (4.42) for T = 0.5 s and the delay L = L_t + T_servo + N Ts / 2 the design reports
+  const double L = d.speed_delay, T = 0.5, Tc = 0.1;
+  CHECK(L == Approx(0.02 + d.servo_lag + 0.005));
+  CHECK(d.servo_lag > motor.delay.value());
+  CHECK(d.speed.Kp == Approx((T + L / 2) / (Tc + L)));
+  CHECK(d.speed.Ti == Approx(T + L / 2));
+  CHECK(d.speed.Td == Approx(T * L / (2 * T + L)));
+  // (4.24)-(4.25) with S = 1 / (Tc_speed s + 1), G = 15 / (0.1 s + 1), Tc_boost = 0.6 s
+  REQUIRE(d.boost_imc);
+  CHECK(d.boost_imc->Kp == Approx((0.1 + 0.1) / (15.0 * 0.6)));
+  CHECK(d.boost_imc->Ti == Approx(0.2));
+  CHECK(d.boost_imc->Td == Approx(0.1 * 0.1 / 0.2));
+  // the conditional integrator: K_I = 1 / (K_p Tc_boost)
+  using CI = BoostController<ZeroSlopeSetpoint<double>, ConditionalIntegrator<double>, EmpiricalCompensator<double>>;
+  const auto di = design_boost_controller<CI>(zero_slope<double>(), comp, m, t).value();
+  CHECK(di.boost_integral_gain == Approx(1.0 / (15.0 * 0.6)));
+  CHECK_FALSE(di.boost_imc);
+
+  auto bad = [&](auto change, const char* says) {
+    BoostPlantModels mm = m;
+    BoostTuning tt = t;
+    change(mm, tt);
+    const auto r = design_boost_controller<C>(zero_slope<double>(), comp, mm, tt);
+    REQUIRE_FALSE(r);
+    CHECK_THAT(r.error().message, Catch::Contains(says));
+  };
+  bad([](BoostPlantModels&, BoostTuning& x) { x.speed_ceiling = units::rad_per_s(0.0); }, "speed ceiling must be positive");
+  bad([](BoostPlantModels& x, BoostTuning&) { x.boost.K = -1.0; }, "boost gain K_p");
+  bad([](BoostPlantModels& x, BoostTuning&) { x.speed.T = NAN; }, "speed time constant T_t is not finite");
+  bad([](BoostPlantModels&, BoostTuning& x) { x.speed_time_constant = units::seconds(0.0); }, "closed-loop time constant Tc must be positive");
+  bad([](BoostPlantModels&, BoostTuning& x) { x.correction_limit = 2.0; }, "correction limit");
+  bad([](BoostPlantModels& x, BoostTuning&) { x.actuator.gain = 0.0; }, "motor gain K must be positive");
+}
+
+TEST_CASE("the baseline is its table plus a PID on boost with a clamped integrator", "[cascade][baseline]") {
+  // table: 0.3 at every speed for 150 kPa, 0.1 for 200 kPa
+  auto table = make_table2d<double, 2, 2>({100.0, 600.0}, {150e3, 200e3}, {{{0.3, 0.1}, {0.3, 0.1}}}).value();
+  const TwoTimeConstants path{-5e5, 0.4, 0.1};  // opening lowers the boost
+  using B = BaselineController<double, 2, 2>;
+  BaselineTuning t;
+  const auto d = design_baseline_controller<B>(table, path, motor, t).value();
+  // (4.24)-(4.25) on the path: Kp = (T1 + T2) / (K Tc) < 0, Ti = T1 + T2, Td = T1 T2 / (T1 + T2)
+  CHECK(d.pid.Kp == Approx(0.5 / (-5e5 * 0.3)));
+  CHECK(d.pid.Ti == Approx(0.5));
+  CHECK(d.pid.Td == Approx(0.04 / 0.5));
+  BaselineBoostLoop<double, 2, 2> loop = d.controller.loop();
+  using In = BaselineBoostLoop<double, 2, 2>::input;
+  // at the request: the table's value
+  CHECK(loop.step(In{units::kPa(175.0), units::kPa(175.0), units::rad_per_s(300.0)}).position.value() == Approx(0.2));
+  // a persistent shortfall: the trim closes the wastegate, its integrator no further than the clamp
+  double trim = 0;
+  for (int k = 0; k < 2000; ++k) trim = loop.step(In{units::kPa(175.0), units::kPa(150.0), units::rad_per_s(300.0)}).trim.value();
+  CHECK(trim == Approx(-t.trim_limit));
+  // the integrator is held where P + I is at the clamp (back-calculation), inside [-a, a]
+  CHECK(loop.pid().integrator() == Approx(-t.trim_limit - d.pid.Kp * 25e3));
+  CHECK(loop.pid().integrator() >= -t.trim_limit);
+  auto r = design_baseline_controller<B>(table, path, motor, BaselineTuning{units::ms(1.0), units::ms(300.0), 0.0});
+  REQUIRE_FALSE(r);
+  CHECK_THAT(r.error().message, Catch::Contains("trim limit"));
+}

@@ -1,0 +1,69 @@
+#include "spool/sim/boost_step.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace spool;
+
+namespace {
+// A trace of p_ic(t) for t in [0, end] every ms.
+template <class Response>
+sim::Trace trace(double end, Response p) {
+  sim::Trace tr;
+  tr.names = {"t", "boost", "turbo_speed", "wastegate"};
+  for (long k = 0; k <= std::lround(end / 1e-3); ++k) {
+    const double t = static_cast<double>(k) * 1e-3;
+    tr.values.insert(tr.values.end(), {t, p(t), 1e4, 0.0});
+  }
+  return tr;
+}
+}  // namespace
+
+TEST_CASE("the step figures of a first-order response are its closed forms", "[sim][boost_step][metrics]") {
+  // p = 150 + 50 (1 - e^(-(t - 1) / 0.2)) kPa: t90 = 0.2 ln 10, within 2 % from 0.2 ln 50
+  const double tau = 0.2;
+  const auto tr = trace(4.0, [&](double t) { return t < 1.0 ? 150e3 : 150e3 + 50e3 * (1 - std::exp(-(t - 1.0) / tau)); });
+  const auto m = sim::boost_step_metrics(tr, 1.0, 150e3, 200e3);
+  CHECK(m.rise_time_90 == Approx(tau * std::log(10.0)).margin(1e-3));
+  CHECK(m.settling_time == Approx(tau * std::log(50.0)).margin(1e-3));
+  CHECK(m.overshoot == 0.0);
+  // the mean over the last 0.5 s: 50e3 tau / 0.5 (e^(-2.5 / tau) - e^(-3 / tau))
+  CHECK(m.steady_state_error == Approx(50e3 * tau / 0.5 * (std::exp(-2.5 / tau) - std::exp(-3.0 / tau))).epsilon(0.01));
+  CHECK(m.boost_peak == Approx(200e3 - 50e3 * std::exp(-3.0 / tau)));
+  CHECK_FALSE(m.oscillating());
+}
+
+TEST_CASE("the overshoot of an underdamped second-order response is exp(-pi zeta / sqrt(1 - zeta^2))", "[sim][boost_step][metrics]") {
+  const double zeta = 0.3, wn = 12.0, wd = wn * std::sqrt(1 - zeta * zeta), phi = std::acos(zeta);
+  const auto tr = trace(4.0, [&](double t) {
+    if (t < 0.5) return 150e3;
+    const double s = t - 0.5;
+    return 150e3 + 50e3 * (1 - std::exp(-zeta * wn * s) * std::sin(wd * s + phi) / std::sqrt(1 - zeta * zeta));
+  });
+  const auto m = sim::boost_step_metrics(tr, 0.5, 150e3, 200e3);
+  CHECK(m.overshoot == Approx(std::exp(-std::numbers::pi * zeta / std::sqrt(1 - zeta * zeta))).margin(1e-3));
+  // the envelope enters the 2 % band at ln(1 / (0.02 sqrt(1 - zeta^2))) / (zeta wn); the last exit
+  // is within a half period before that
+  const double envelope = std::log(1 / (0.02 * std::sqrt(1 - zeta * zeta))) / (zeta * wn);
+  CHECK(m.settling_time <= envelope);
+  CHECK(m.settling_time >= envelope - std::numbers::pi / wd);
+}
+
+TEST_CASE("a response that keeps oscillating is reported as such and never settles", "[sim][boost_step][metrics]") {
+  const auto tr = trace(4.0, [&](double t) { return t < 0.5 ? 150e3 : 200e3 + 3e3 * std::sin(2 * std::numbers::pi * 3 * t); });
+  const auto m = sim::boost_step_metrics(tr, 0.5, 150e3, 200e3);
+  CHECK(m.oscillating());
+  CHECK(m.oscillation == Approx(3e3 / 50e3).epsilon(0.01));
+  CHECK(std::isnan(m.settling_time));
+}
+
+TEST_CASE("run_boost_step names bad experiments", "[sim][boost_step]") {
+  const plant::MeanValueEngine engine;
+  sim::BoostStepOptions o;
+  o.boost_after = o.boost_before;
+  // a zero step is refused before anything runs
+  auto r = sim::run_physical_limit(engine, WastegateServo<double>{}, 0.2, o);
+  REQUIRE_FALSE(r);
+  CHECK_THAT(r.error().message, Catch::Contains("rising step"));
+}

@@ -1,0 +1,22 @@
+// ok: the boost pressure as a pressure. ko: a boost pressure given as a temperature.
+#include "spool/cascade/boost_controller.hpp"
+#include "spool/compensator/empirical_compensator.hpp"
+#include "spool/control/conditional_integrator.hpp"
+#include "spool/setpoint/zero_slope_setpoint.hpp"
+
+struct Signals {
+  spool::units::Pressure<float> boost_pressure_request, ambient_pressure;
+#ifndef SPOOL_FAILTEST_KO
+  spool::units::Pressure<float> boost_pressure;
+#else
+  spool::units::Temperature<float> boost_pressure;
+#endif
+  spool::units::MassFlow<float> air_flow_request, air_flow, fuel_flow;
+  spool::units::AngularVelocity<float> turbo_speed;
+  spool::units::Temperature<float> ambient_temperature;
+  float wastegate_raw_position;
+};
+
+spool::BoostController<spool::ZeroSlopeSetpoint<float>, spool::ConditionalIntegrator<float>, spool::EmpiricalCompensator<float>,
+                       spool::WastegateServo<float>, 10, Signals>
+    controller;
