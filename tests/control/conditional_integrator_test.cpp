@@ -136,9 +136,8 @@ TEMPLATE_TEST_CASE("held, it stands still; the reset of (4.26) still acts", "[co
   auto ci = make<T>(3);
   for (int k = 0; k < 5; ++k) (void)ci.step(at<T>(150, 148, 0.4));  // 5 rad/s
   auto held = at<T>(150, 140, 0.4);
-  held.hold = true;
-  for (int k = 0; k < 10; ++k) CHECK(ci.step(held).correction.value() == Approx(5).epsilon(1e-5));
+  for (int k = 0; k < 10; ++k) CHECK(ci.step_held(held).correction.value() == Approx(5).epsilon(1e-5));
   held.wastegate_position = ratio(T(0));  // shut with too little boost: blocked, reset after 3
-  for (int k = 0; k < 3; ++k) (void)ci.step(held);
-  CHECK(ci.step(held).correction.value() == T(0));
+  for (int k = 0; k < 3; ++k) (void)ci.step_held(held);
+  CHECK(ci.step_held(held).correction.value() == T(0));
 }

@@ -192,7 +192,7 @@ TEST_CASE("a held sample keeps the integrator; P acts", "[pid][hold]") {
   for (int k = 0; k < 5; ++k) (void)pid.step({ratio(1.0), ratio(0.0)});
   CHECK(pid.integrator() == Approx(0.2));
   for (int k = 0; k < 5; ++k) {
-    const auto y = pid.step({ratio(3.0), ratio(0.0), true});
+    const auto y = pid.step_held({ratio(3.0), ratio(0.0)});
     CHECK(y.u.value() == Approx(2.0 * 3.0 + 0.2));
   }
   CHECK(pid.integrator() == Approx(0.2));

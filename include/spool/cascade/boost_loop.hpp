@@ -16,8 +16,9 @@
 // F_boost integrates only while the inner loop has settled. While the measured turbo speed is
 // further than `inner_band` from the reference it is being given, the boost error is the speed
 // loop's transient and not the static error F_boost is there to remove (section 4.3.2), so
-// F_boost's integrator stands still (the `hold` of ConditionalIntegrator and Pid; a PID's P
-// and D act on). An infinite band (the default) never holds: (4.26) and (4.24) as published.
+// F_boost's integrator stands still (step_held() of ConditionalIntegrator and Pid; a PID's P
+// and D act on; another F_boost holds its output). An infinite band (the default) never holds:
+// (4.26) and (4.24) as published.
 //
 // Ports:   input  { request (SetpointInput), boost_pressure p_ic, wastegate_position u_wg,
 //                   turbo_speed N_t }
@@ -49,7 +50,7 @@ concept boost_correction = Block<C> && names_command_port<C> && requires(typenam
   { in.measurement } -> std::convertible_to<units::Pressure<typename C::scalar>>;
 };
 template <class C> concept takes_wastegate_position = requires(typename C::input& in) { in.wastegate_position; };
-template <class C> concept can_hold = requires(typename C::input& in) { in.hold = true; };
+template <class C> concept can_hold = requires(C& c, const typename C::input& in) { c.step_held(in); };
 template <class C> concept tracks_applied_output = requires(C& c, command_type<C> u) { c.track(u); };
 
 template <class F, class C>
@@ -109,8 +110,10 @@ class BoostLoop {
     ci.reference = in.request.boost_pressure_request;
     ci.measurement = in.boost_pressure;
     if constexpr (detail::takes_wastegate_position<Correction>) ci.wastegate_position = in.wastegate_position;
-    if constexpr (detail::can_hold<Correction>) ci.hold = transient;
-    comp_ = Correction::command_of(f_boost_.step(ci)).value();
+    if constexpr (detail::can_hold<Correction>)
+      comp_ = Correction::command_of(transient ? f_boost_.step_held(ci) : f_boost_.step(ci)).value();
+    else if (!transient)
+      comp_ = Correction::command_of(f_boost_.step(ci)).value();
     const scalar comp = comp_;
     const scalar sum = ff + comp;
     const scalar ref = std::isfinite(sum) ? std::clamp(sum, scalar(0), ceiling_) : std::clamp(ff, scalar(0), ceiling_);

@@ -10,16 +10,15 @@
 // change of operating point and the integrator is reset to zero, so that a new correction
 // is built from scratch (section 4.3.2). Integration is backward Euler, I += K_I Ts e.
 //
-// One input adds to (4.26): `hold`, set by the cascade while its inner loop is still in transient
-// (the turbo speed far from its reference), stops the integrator where it is. F_boost is to
+// One addition to (4.26): step_held(), which the cascade calls while its inner loop is still in
+// transient (the turbo speed far from its reference), stops the integrator where it is. F_boost is to
 // remove the static error the feed-forward leaves; during a step the boost error is the inner
 // loop's transient, and integrating it winds the correction up against a response that is
-// already on its way (an overshoot once the boost arrives). With `hold` always false this is
-// (4.26) as published.
+// already on its way (an overshoot once the boost arrives). With step() alone this is (4.26) as
+// published.
 //
 // Ports:   input  { reference, measurement }  InputUnit (boost pressure),
 //                 { wastegate_position }      Ratio, 0 closed, 1 open (the thesis' convention)
-//                 { hold }                    stand still (the reset condition still acts)
 //          output { correction }              OutputUnit (turbo speed), within the limits
 //                 { blocked }                 true while the condition of (4.26) holds
 // Run time: a non-finite input holds the output and the state.
@@ -56,7 +55,6 @@ class ConditionalIntegrator {
     input_signal reference;
     input_signal measurement;
     units::Ratio<T> wastegate_position;
-    bool hold = false;  ///< stand still: do not integrate (the reset of (4.26) still acts)
   };
   struct output {
     output_signal correction;
@@ -70,22 +68,9 @@ class ConditionalIntegrator {
   constexpr ConditionalIntegrator() noexcept = default;
   constexpr explicit ConditionalIntegrator(const Coefficients& c) noexcept : c_(c) { reset(); }
 
-  [[nodiscard]] constexpr output step(const input& in) noexcept {
-    const T r = in.reference.value(), y = in.measurement.value(), u = in.wastegate_position.value();
-    if (!std::isfinite(r) || !std::isfinite(y) || !std::isfinite(u))
-      return {output_signal::from_value(i_), blocked_count_ > 0};
-    const T e = r - y;
-    const bool blocked = (u <= c_.closed_limit && e > T(0)) || (u >= c_.open_limit && e < T(0));
-    if (blocked) {
-      if (blocked_count_ < c_.hold_samples) ++blocked_count_;
-      if (blocked_count_ >= c_.hold_samples) i_ = std::clamp(T(0), c_.out_min, c_.out_max);
-    } else {
-      blocked_count_ = 0;
-      const T next = i_ + c_.ki_ts * e;
-      if (!in.hold && std::isfinite(next)) i_ = std::clamp(next, c_.out_min, c_.out_max);
-    }
-    return {output_signal::from_value(i_), blocked};
-  }
+  [[nodiscard]] constexpr output step(const input& in) noexcept { return step_with<true>(in); }
+  /// One sample standing still: no integration (the reset of (4.26) still acts).
+  [[nodiscard]] constexpr output step_held(const input& in) noexcept { return step_with<false>(in); }
 
   /// Ports for spool::cascade (spool/compose/ports.hpp).
   static constexpr auto& reference_of(input& in) noexcept { return in.reference; }
@@ -99,6 +84,24 @@ class ConditionalIntegrator {
   [[nodiscard]] constexpr const Coefficients& coefficients() const noexcept { return c_; }
 
  private:
+  template <bool Integrate>
+  [[nodiscard]] constexpr output step_with(const input& in) noexcept {
+    const T r = in.reference.value(), y = in.measurement.value(), u = in.wastegate_position.value();
+    if (!std::isfinite(r) || !std::isfinite(y) || !std::isfinite(u))
+      return {output_signal::from_value(i_), blocked_count_ > 0};
+    const T e = r - y;
+    const bool blocked = (u <= c_.closed_limit && e > T(0)) || (u >= c_.open_limit && e < T(0));
+    if (blocked) {
+      if (blocked_count_ < c_.hold_samples) ++blocked_count_;
+      if (blocked_count_ >= c_.hold_samples) i_ = std::clamp(T(0), c_.out_min, c_.out_max);
+    } else {
+      blocked_count_ = 0;
+      const T next = i_ + c_.ki_ts * e;
+      if (Integrate && std::isfinite(next)) i_ = std::clamp(next, c_.out_min, c_.out_max);
+    }
+    return {output_signal::from_value(i_), blocked};
+  }
+
   Coefficients c_{T(0), T(0), T(1), T(-1), T(1), 1};
   T i_{0};
   std::uint32_t blocked_count_{0};

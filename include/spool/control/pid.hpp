@@ -15,7 +15,7 @@
 // it really applied through track(): the speed loop feeds back f_turb(sat(u_wg)), the
 // virtual signal of the position that was commanded. The integrator is also kept within
 // [u_min, u_max]. Without integral action (Ti = +infinity) the integrator stays at zero.
-// An input may hold the integrator for a sample (conditional integration, as the cascade's
+// step_held() holds the integrator for a sample (conditional integration, as the cascade's
 // outer loop does while its inner loop is in transient): I[k] = I[k-1], P and D act as usual.
 //
 // Ports:   input  { reference, measurement }   InputUnit
@@ -55,7 +55,6 @@ class Pid {
   struct input {
     input_signal reference;
     input_signal measurement;
-    bool hold = false;  ///< the integrator stands still this sample (conditional integration); P and D act
   };
   struct output {
     output_signal u;            ///< saturated command
@@ -71,31 +70,9 @@ class Pid {
   constexpr Pid() noexcept = default;
   constexpr explicit Pid(const Coefficients& c) noexcept : c_(c) { reset(); }
 
-  [[nodiscard]] constexpr output step(const input& in) noexcept {
-    const T r = in.reference.value(), y = in.measurement.value();
-    if (!std::isfinite(r) || !std::isfinite(y)) return held();
-    const T e = r - y;
-    const T d_in = c_.derivative_on_measurement ? -y : e;
-    const T d_prev = primed_ ? d_prev_ : d_in;
-    const T p = c_.kp * e;
-    const T i = in.hold ? i_ : i_ + c_.ki * e;
-    const T d = c_.ad * d_ + c_.bd * (d_in - d_prev);
-    const T v = p + i + d;
-    if (!std::isfinite(v) || !std::isfinite(i) || !std::isfinite(d)) {
-      d_prev_ = d_in;  // the next derivative is taken against this sample, not a stale one
-      d_ = T(0);
-      primed_ = true;
-      return held();
-    }
-    const T u = std::clamp(v, c_.u_min, c_.u_max);
-    i_ = in.hold ? i : std::clamp(i + c_.kb * (u - v), c_.i_min, c_.i_max);
-    d_ = d;
-    d_prev_ = d_in;
-    primed_ = true;
-    v_ = v;
-    u_ = u;
-    return {output_signal::from_value(u), output_signal::from_value(v)};
-  }
+  [[nodiscard]] constexpr output step(const input& in) noexcept { return step_with<true>(in); }
+  /// One sample with the integrator held (conditional integration): I[k] = I[k-1], P and D act.
+  [[nodiscard]] constexpr output step_held(const input& in) noexcept { return step_with<false>(in); }
 
   /// Reports the output actually applied after the caller's own saturation (Fig. 4.20):
   /// the integrator takes the further difference from the block's own saturated output.
@@ -130,6 +107,34 @@ class Pid {
   [[nodiscard]] constexpr T integrator() const noexcept { return i_; }
 
  private:
+  template <bool Integrate>
+  [[nodiscard]] constexpr output step_with(const input& in) noexcept {
+    const T r = in.reference.value(), y = in.measurement.value();
+    if (!std::isfinite(r) || !std::isfinite(y)) return held();
+    const T e = r - y;
+    const T d_in = c_.derivative_on_measurement ? -y : e;
+    const T d_prev = primed_ ? d_prev_ : d_in;
+    const T p = c_.kp * e;
+    const T i = Integrate ? i_ + c_.ki * e : i_;
+    const T d = c_.ad * d_ + c_.bd * (d_in - d_prev);
+    const T v = p + i + d;
+    if (!std::isfinite(v) || !std::isfinite(i) || !std::isfinite(d)) {
+      d_prev_ = d_in;  // the next derivative is taken against this sample, not a stale one
+      d_ = T(0);
+      primed_ = true;
+      return held();
+    }
+    const T u = std::clamp(v, c_.u_min, c_.u_max);
+    i_ = Integrate ? std::clamp(i + c_.kb * (u - v), c_.i_min, c_.i_max) : i;
+    d_ = d;
+    d_prev_ = d_in;
+    primed_ = true;
+    v_ = v;
+    u_ = u;
+    return {output_signal::from_value(u), output_signal::from_value(v)};
+  }
+
+
   [[nodiscard]] constexpr output held() const noexcept {
     return {output_signal::from_value(u_), output_signal::from_value(v_)};
   }
