@@ -103,12 +103,14 @@ struct BoostCalibration {
   const auto id_line = plant::load_line(engine, w_id, o.identification_load, o.positions);
   if (id_line.size() < 2) return make_error(Errc::invalid_argument, fn + "the identification load is out of reach at its engine speed");
   const double x0 = plant::wastegate_for_boost(id_line, o.identification_from), x1 = plant::wastegate_for_boost(id_line, o.identification_to);
-  auto rec = plant::wastegate_step_at_load(engine, w_id, o.identification_load, x0, x1, 1.0, 4.0, 0.01);
+  // the record: 1 s before the step, 4 s after, every 10 ms
+  constexpr double before = 1.0, after = 4.0, dt = 0.01;
+  auto rec = plant::wastegate_step_at_load(engine, w_id, o.identification_load, x0, x1, before, after, dt);
   if (!rec) return make_error(rec.error().code, fn + rec.error().message);
-  // from just before the step: the identified models start at rest
-  const auto from = static_cast<std::ptrdiff_t>(90);
+  // from 0.1 s before the step: the identified models start at rest
+  const auto from = static_cast<std::ptrdiff_t>(std::lround((before - 0.1) / dt));
   auto tail = [&](const std::vector<double>& v) { return plant::deviation(std::vector<double>(v.begin() + from, v.end())); };
-  auto dyn = identify_boost_dynamics(tail(rec->wastegate), tail(rec->turbo_speed), tail(rec->boost_pressure), units::ms(10.0));
+  auto dyn = identify_boost_dynamics(tail(rec->wastegate), tail(rec->turbo_speed), tail(rec->boost_pressure), units::seconds(dt));
   if (!dyn) return make_error(dyn.error().code, fn + dyn.error().message);
   c.dynamics = *dyn;
 
