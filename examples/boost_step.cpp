@@ -5,15 +5,20 @@
 // per revolution, as in the thesis' test cell; sensor noise, lags and exhaust pulsations are on.
 //
 //   boost_step [--rpm 3000] [--load 1.59] [--from 170] [--to 210] [--setpoint physical|map|zero-slope]
-//              [--boost imc|integrator] [--all] [--json] [--out DIR]
+//              [--boost imc|integrator] [--all] [--sweep] [--json] [--out DIR]
 //              [--tc-speed S] [--tc-boost S] [--kb K] [--band RAD_S] [--pi 0|1] [--tc-baseline S]
 //              [--throttle-kp KP] [--throttle-ti S]
 //
 // --load in g per revolution (0: wide-open throttle), --from/--to in kPa. --all runs every set
-// point with each F_boost. The tuning options override BoostTuning's (design_boost_controller.hpp)
-// and BaselineTuning's defaults. Prints a table (or, with --json, one JSON object), writes
+// point with each F_boost, and the thesis' feedback speed loop (Fig. 4.20) beside the default
+// one. The tuning options override BoostTuning's (design_boost_controller.hpp) and
+// BaselineTuning's defaults. Prints a table (or, with --json, one JSON object), writes
 // boost_step.csv (the first cascade), boost_step_baseline.csv, boost_step_limit.csv and
 // boost_step.png.
+// --sweep runs the steps of the sweep (wide-open throttle, steps of 40, 60 and 80 kPa at 2000 and
+// 3000 rpm, and the thesis' 170 -> 210 kPa at 3000 rpm and 1.59 g/rev), each with the
+// three set points (IMC F_boost) and the baseline, and writes one row per experiment to
+// boost_sweep.csv (and prints them).
 #include <spool/sim/boost_design.hpp>
 #include <spool/sim/boost_step.hpp>
 
@@ -22,6 +27,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <functional>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -36,6 +42,9 @@ using Integrator = ConditionalIntegrator<double>;
 using Imc = Pid<double, units::si::pressure, units::si::angular_velocity>;
 template <class F1, class FBoost>
 using ThesisCascade = BoostController<F1, FBoost, EmpiricalCompensator<double>>;
+/// the same with the thesis' speed loop of Fig. 4.20 (feedback only, back-calculation through f_turb)
+using FeedbackCascade = BoostController<PhysicalSetpoint<double>, Imc, EmpiricalCompensator<double>, WastegateServo<double>, 10,
+                                        EcuSignals<double>, SpeedLoopStructure::feedback>;
 
 struct Row {
   std::string name;
@@ -69,44 +78,19 @@ void print_json(const BoostStepOptions& o, double limit, const std::vector<Row>&
   }
   std::printf("}}\n");
 }
-}  // namespace
+struct Experiment {
+  BoostCalibration calibration;
+  std::vector<Row> rows;  ///< the cascades, then the baseline
+  BoostStepResult limit;
+  double limit_t90 = NAN;
+};
 
-int main(int argc, char** argv) {
-  BoostStepOptions o;
-  o.engine_speed_rpm = 3000;
-  o.air_per_rev = 1.59e-3;
-  o.boost_before = 170e3;
-  o.boost_after = 210e3;
-  std::string out = ".", setpoint = "physical", boost = "imc";
-  bool json = false, all = false;
-  BoostTuning tuning;
-  BaselineTuning baseline_tuning;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has = i + 1 < argc;
-    if (a == "--json") json = true;
-    else if (a == "--all") all = true;
-    else if (a == "--rpm" && has) o.engine_speed_rpm = std::atof(argv[++i]);
-    else if (a == "--load" && has) o.air_per_rev = std::atof(argv[++i]) * 1e-3;
-    else if (a == "--from" && has) o.boost_before = std::atof(argv[++i]) * 1e3;
-    else if (a == "--to" && has) o.boost_after = std::atof(argv[++i]) * 1e3;
-    else if (a == "--setpoint" && has) setpoint = argv[++i];
-    else if (a == "--boost" && has) boost = argv[++i];
-    else if (a == "--out" && has) out = argv[++i];
-    else if (a == "--tc-speed" && has) tuning.speed_time_constant = units::seconds(std::atof(argv[++i]));
-    else if (a == "--tc-boost" && has) tuning.boost_time_constant = units::seconds(std::atof(argv[++i]));
-    else if (a == "--kb" && has) tuning.speed_back_calculation = std::atof(argv[++i]);
-    else if (a == "--throttle-kp" && has) o.throttle.Kp = std::atof(argv[++i]);
-    else if (a == "--throttle-ti" && has) o.throttle.Ti = std::atof(argv[++i]);
-    else if (a == "--band" && has) tuning.inner_band = units::rad_per_s(std::atof(argv[++i]));
-    else if (a == "--pi" && has) tuning.speed_derivative = std::atoi(argv[++i]) == 0;
-    else if (a == "--tc-baseline" && has) baseline_tuning.closed_loop_time_constant = units::seconds(std::atof(argv[++i]));
-    else {
-      std::fprintf(stderr, "boost_step: unknown or incomplete option %s\n", a.c_str());
-      return 2;
-    }
-  }
-  const plant::MeanValueEngine engine;
+/// Calibrates on the engine model at the experiment's operating point, runs the physical limit,
+/// the named cascades (set point, F_boost), optionally the feedback speed loop, and the baseline.
+std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, const BoostStepOptions& o, const BoostTuning& tuning,
+                                         const BaselineTuning& baseline_tuning,
+                                         const std::vector<std::pair<std::string, std::string>>& cascades, bool feedback_row,
+                                         bool verbose) {
   BoostCalibrationOptions co;
   co.identification_rpm = o.engine_speed_rpm;
   co.identification_load = o.air_per_rev;  // 0: wide open, as the experiment
@@ -116,10 +100,11 @@ int main(int argc, char** argv) {
   auto cal = calibrate_boost_controller(engine, o.plant.actuator, co);
   if (!cal) {
     std::fprintf(stderr, "boost_step: %s\n", cal.error().message.c_str());
-    return 1;
+    return std::nullopt;
   }
+  Experiment x{*cal, {}, {}, NAN};
   const auto& d = cal->dynamics;
-  if (!json) {
+  if (verbose) {
     std::printf("calibration on the engine model:\n");
     std::printf("  zero slope (4.16): N_max %.0f rad/s, Pi_max %.3f, exponent %.3f\n", cal->zero_slope.parameters.max_map_speed.value(),
                 cal->zero_slope.parameters.max_pressure_ratio, cal->zero_slope.parameters.exponent);
@@ -136,14 +121,18 @@ int main(int argc, char** argv) {
   const auto line = plant::load_line(engine, o.engine_speed_rpm * std::numbers::pi / 30.0, o.air_per_rev, co.positions);
   const double x_before = plant::wastegate_for_boost(line, o.boost_before);
   auto servo = design_wastegate_servo<double>(cal->models().actuator, tuning.servo);
+  if (!servo) {
+    std::fprintf(stderr, "boost_step: %s\n", servo.error().message.c_str());
+    return std::nullopt;
+  }
   auto limit = run_physical_limit(engine, *servo, x_before, o);
   if (!limit) {
     std::fprintf(stderr, "boost_step: %s\n", limit.error().message.c_str());
-    return 1;
+    return std::nullopt;
   }
-  const double t_limit = limit->metrics.rise_time_90;
+  x.limit_t90 = limit->metrics.rise_time_90;
+  x.limit = std::move(*limit);
 
-  std::vector<Row> rows;
   auto run_cascade = [&](const std::string& name, auto tag) -> bool {
     using C = typename decltype(tag)::type;
     auto design = make_cascade<C>(*cal, tuning);
@@ -151,7 +140,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "boost_step: %s: %s\n", name.c_str(), design.error().message.c_str());
       return false;
     }
-    if (!json && rows.empty())
+    if (verbose && x.rows.empty())
       std::printf("  F_speed (4.42): Kp %.4g, Ti %.3g s, Td %.3g s for L %.3f s; F_boost K_I %.4g rad/s per Pa s\n", design->speed.Kp,
                   design->speed.Ti, design->speed.Td, design->speed_delay, design->boost_integral_gain);
     auto r = run_boost_step(engine, design->controller, o);
@@ -159,7 +148,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "boost_step: %s: %s\n", name.c_str(), r.error().message.c_str());
       return false;
     }
-    rows.push_back({name, std::move(*r)});
+    x.rows.push_back({name, std::move(*r)});
     return true;
   };
   auto run_named = [&](const std::string& sp, const std::string& fb) -> bool {
@@ -181,18 +170,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "boost_step: --setpoint is physical, map or zero-slope\n");
     return false;
   };
-  if (!run_named(setpoint, boost)) return 1;
-  if (all)
-    for (const char* sp : {"physical", "map", "zero-slope"})
-      for (const char* fb : {"integrator", "imc"})
-        if ((sp != setpoint || fb != boost) && !run_named(sp, fb)) return 1;
+  for (const auto& [sp, fb] : cascades)
+    if (!run_named(sp, fb)) return std::nullopt;
+  if (feedback_row && !run_cascade("physical + imc, Fig. 4.20 loop", std::type_identity<FeedbackCascade>{})) return std::nullopt;
 
   auto baseline = make_baseline(*cal, baseline_tuning);
   if (!baseline) {
     std::fprintf(stderr, "boost_step: baseline: %s\n", baseline.error().message.c_str());
-    return 1;
+    return std::nullopt;
   }
-  if (!json) {
+  if (verbose) {
     const double w = o.engine_speed_rpm * std::numbers::pi / 30.0;
     std::printf("  baseline: table %.3f at %.0f kPa, %.3f at %.0f kPa; path K %.4g Pa, T1 %.3g s, T2 %.3g s (fit %.1f %%); PID Kp %.4g per kPa, Ti %.3g s, Td %.3g s\n",
                 cal->baseline_table(w, o.boost_before), o.boost_before / 1e3, cal->baseline_table(w, o.boost_after), o.boost_after / 1e3,
@@ -201,9 +188,107 @@ int main(int argc, char** argv) {
   auto b = run_boost_step(engine, baseline->controller, o);
   if (!b) {
     std::fprintf(stderr, "boost_step: baseline: %s\n", b.error().message.c_str());
+    return std::nullopt;
+  }
+  x.rows.push_back({"baseline (table + PID)", std::move(*b)});
+  return x;
+}
+
+/// The sweep: one row per experiment and controller, to `path` and to stdout.
+int run_sweep(const plant::MeanValueEngine& engine, const BoostStepOptions& base, const BoostTuning& tuning,
+              const BaselineTuning& baseline_tuning, const std::string& path) {
+  struct Step { double rpm, load, from, to; };
+  std::vector<Step> steps;
+  // 40, 60 and 80 kPa inside what the engine reaches wide open: at 2000 rpm the shut wastegate
+  // gives 213 kPa, so the 80 kPa step starts at 110 kPa and ends short of the seat
+  for (const auto& [from, to] : {std::pair{120e3, 160e3}, {120e3, 180e3}, {110e3, 190e3}}) steps.push_back({2000.0, 0.0, from, to});
+  for (double dp : {40e3, 60e3, 80e3}) steps.push_back({3000.0, 0.0, 120e3, 120e3 + dp});
+  steps.push_back({3000.0, 1.59e-3, 170e3, 210e3});
+  const std::vector<std::pair<std::string, std::string>> cascades{{"physical", "imc"}, {"map", "imc"}, {"zero-slope", "imc"}};
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) {
+    std::fprintf(stderr, "boost_step: cannot write %s\n", path.c_str());
     return 1;
   }
-  rows.push_back({"baseline (table + PID)", std::move(*b)});
+  const char* header = "engine_speed_rpm,air_per_rev_g,boost_from_kpa,boost_to_kpa,controller,limit_t90_s,t90_s,t90_over_limit,overshoot,"
+                       "settling_after_t90_s,steady_state_error_kpa,oscillation,wastegate_travel,turbo_speed_peak_rad_s\n";
+  std::fputs(header, f);
+  std::fputs(header, stdout);
+  for (const auto& s : steps) {
+    BoostStepOptions o = base;
+    o.engine_speed_rpm = s.rpm;
+    o.air_per_rev = s.load;
+    o.boost_before = s.from;
+    o.boost_after = s.to;
+    auto x = run_experiment(engine, o, tuning, baseline_tuning, cascades, false, false);
+    if (!x) {
+      std::fclose(f);
+      return 1;
+    }
+    for (const auto& r : x->rows) {
+      const auto& m = r.result.metrics;
+      char line[512];
+      std::snprintf(line, sizeof line, "%.0f,%.2f,%.0f,%.0f,%s,%.3f,%.3f,%.2f,%.4f,%.3f,%.2f,%.4f,%.2f,%.0f\n", s.rpm, s.load * 1e3,
+                    s.from / 1e3, s.to / 1e3, r.name.c_str(), x->limit_t90, m.rise_time_90, m.rise_time_90 / x->limit_t90, m.overshoot,
+                    m.settling_time - m.rise_time_90, m.steady_state_error / 1e3, m.oscillation, m.wastegate_travel, m.turbo_speed_peak);
+      std::fputs(line, f);
+      std::fputs(line, stdout);
+    }
+  }
+  std::fclose(f);
+  std::printf("\nwrote %s\n", path.c_str());
+  return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  BoostStepOptions o;
+  o.engine_speed_rpm = 3000;
+  o.air_per_rev = 1.59e-3;
+  o.boost_before = 170e3;
+  o.boost_after = 210e3;
+  std::string out = ".", setpoint = "physical", boost = "imc";
+  bool json = false, all = false, sweep = false;
+  BoostTuning tuning;
+  BaselineTuning baseline_tuning;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool has = i + 1 < argc;
+    if (a == "--json") json = true;
+    else if (a == "--all") all = true;
+    else if (a == "--sweep") sweep = true;
+    else if (a == "--rpm" && has) o.engine_speed_rpm = std::atof(argv[++i]);
+    else if (a == "--load" && has) o.air_per_rev = std::atof(argv[++i]) * 1e-3;
+    else if (a == "--from" && has) o.boost_before = std::atof(argv[++i]) * 1e3;
+    else if (a == "--to" && has) o.boost_after = std::atof(argv[++i]) * 1e3;
+    else if (a == "--setpoint" && has) setpoint = argv[++i];
+    else if (a == "--boost" && has) boost = argv[++i];
+    else if (a == "--out" && has) out = argv[++i];
+    else if (a == "--tc-speed" && has) tuning.speed_time_constant = units::seconds(std::atof(argv[++i]));
+    else if (a == "--tc-boost" && has) tuning.boost_time_constant = units::seconds(std::atof(argv[++i]));
+    else if (a == "--kb" && has) tuning.speed_back_calculation = std::atof(argv[++i]);
+    else if (a == "--throttle-kp" && has) o.throttle.Kp = std::atof(argv[++i]);
+    else if (a == "--throttle-ti" && has) o.throttle.Ti = std::atof(argv[++i]);
+    else if (a == "--band" && has) tuning.inner_band = units::rad_per_s(std::atof(argv[++i]));
+    else if (a == "--pi" && has) tuning.speed_derivative = std::atoi(argv[++i]) == 0;
+    else if (a == "--tc-baseline" && has) baseline_tuning.closed_loop_time_constant = units::seconds(std::atof(argv[++i]));
+    else {
+      std::fprintf(stderr, "boost_step: unknown or incomplete option %s\n", a.c_str());
+      return 2;
+    }
+  }
+  const plant::MeanValueEngine engine;
+  if (sweep) return run_sweep(engine, o, tuning, baseline_tuning, out + "/boost_sweep.csv");
+  std::vector<std::pair<std::string, std::string>> cascades{{setpoint, boost}};
+  if (all)
+    for (const char* sp : {"physical", "map", "zero-slope"})
+      for (const char* fb : {"integrator", "imc"})
+        if (sp != setpoint || fb != boost) cascades.emplace_back(sp, fb);
+  auto x = run_experiment(engine, o, tuning, baseline_tuning, cascades, all, !json);
+  if (!x) return 1;
+  const auto& rows = x->rows;
+  const auto& limit = x->limit;
+  const double t_limit = x->limit_t90;
 
   if (json) {
     print_json(o, t_limit, rows);
@@ -215,7 +300,7 @@ int main(int argc, char** argv) {
 
   const std::string stem = out + "/boost_step";
   if (!rows.front().result.trace.write_csv(stem + ".csv") || !rows.back().result.trace.write_csv(stem + "_baseline.csv") ||
-      !limit->trace.write_csv(stem + "_limit.csv")) {
+      !limit.trace.write_csv(stem + "_limit.csv")) {
     std::fprintf(stderr, "boost_step: cannot write %s.csv\n", stem.c_str());
     return 1;
   }

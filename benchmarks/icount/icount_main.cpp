@@ -345,6 +345,20 @@ void compensator_case(const std::string& base, const std::string& scalar_name, c
   count_steps(loop + "/tracking", ctrl, c_tracking);
   count_steps(loop + "/saturated", ctrl, c_saturated);
   count_steps(loop + "/nonfinite", ctrl, c_nonfinite);
+  // the same loop with the reference fed forward (the boost controller's structure)
+  auto ff = design_speed_controller<SpeedLoopStructure::reference_feedforward>(
+                PidParameters{2.5, 0.25, 0.0}, PidOptions{seconds(0.01), 0.1, 0.0, 30000.0, false, 1.0}, comp)
+                .value();
+  const std::string ff_loop = "speed_controller_" + base.substr(base.find('_') + 1) + "_feedforward/" + scalar_name;
+  using FIn = typename decltype(ff)::input;
+  auto as_ff = [](const std::vector<CIn>& v) {
+    std::vector<FIn> w;
+    for (const auto& i : v) w.push_back({i.reference, i.measurement, i.operating_point});
+    return w;
+  };
+  count_steps(ff_loop + "/tracking", ff, as_ff(c_tracking));
+  count_steps(ff_loop + "/saturated", ff, as_ff(c_saturated));
+  count_steps(ff_loop + "/nonfinite", ff, as_ff(c_nonfinite));
 }
 
 template <class T>

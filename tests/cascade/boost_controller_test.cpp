@@ -217,6 +217,7 @@ TEST_CASE("design_boost_controller derives every gain by the IMC rules and names
   CHECK(d.speed.Kp == Approx((T + L / 2) / (Tc + L)));
   CHECK(d.speed.Ti == Approx(T + L / 2));
   CHECK(d.speed.Td == Approx(T * L / (2 * T + L)));
+  static_assert(C::speed_loop_type::structure == SpeedLoopStructure::reference_feedforward);  // the default
   // (4.24)-(4.25) with S = 1 / (Tc_speed s + 1), G = 15 / (0.1 s + 1), Tc_boost = 0.6 s
   REQUIRE(d.boost_imc);
   CHECK(d.boost_imc->Kp == Approx((0.1 + 0.1) / (15.0 * 0.6)));

@@ -198,3 +198,20 @@ TEST_CASE("a held sample keeps the integrator; P acts", "[pid][hold]") {
   CHECK(pid.integrator() == Approx(0.2));
   CHECK(pid.step({ratio(3.0), ratio(0.0)}).u.value() == Approx(6.0 + 0.2 + 0.12));
 }
+
+TEST_CASE("shift() moves the integrator within its range and ignores a non-finite shift", "[pid]") {
+  // Kp = 2, Ti = 0.5 s, Ts = 10 ms: each unit of error adds 0.04 to I; I is kept in [-10, 10]
+  auto pid = design_pid<double>({2.0, 0.5, 0.0}, {.sample_time = ms(10.0), .mu = 0.1, .output_min = -10.0, .output_max = 10.0}).value();
+  (void)pid.step({ratio(1.0), ratio(0.0)});
+  CHECK(pid.integrator() == Approx(0.04));
+  pid.shift(ratio(3.0));
+  CHECK(pid.integrator() == Approx(3.04));
+  // the next output carries the shift: P + I + ki e
+  CHECK(pid.step({ratio(1.0), ratio(0.0)}).u.value() == Approx(2.0 + 3.04 + 0.04));
+  pid.shift(ratio(NAN));
+  CHECK(pid.integrator() == Approx(3.08));
+  pid.shift(ratio(100.0));
+  CHECK(pid.integrator() == Approx(10.0));
+  pid.shift(ratio(-INFINITY));
+  CHECK(pid.integrator() == Approx(10.0));
+}

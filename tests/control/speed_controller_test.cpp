@@ -19,6 +19,7 @@ namespace ref = spool::reference;
 
 static_assert(assert_block<SpeedController<EmpiricalCompensator<float>>>());
 static_assert(assert_block<SpeedController<PhysicalCompensator<double>>>());
+static_assert(assert_block<SpeedController<EmpiricalCompensator<float>, SpeedLoopStructure::reference_feedforward>>());
 
 namespace {
 const EmpiricalCompensatorParameters empirical = test::empirical_compensator;
@@ -46,25 +47,27 @@ struct Plant {
 };
 }  // namespace
 
-TEMPLATE_TEST_CASE("through an exact compensator the speed loop is the linear loop of the virtual signal",
-                   "[control][speed_controller]", EmpiricalCompensator<double>, PhysicalCompensator<double>) {
-  using C = TestType;
-  const C comp = make<C>();
-  auto ctrl = design_speed_controller(pi_params, pid_options, comp);
-  REQUIRE(ctrl);
+namespace {
+/// Runs the speed loop through an exact compensator on the first-order plant, beside the same
+/// loop written out on the virtual signal only: PI (4.46) on 1/(sT + 1) under ZOH, and with the
+/// reference fed forward the integrator moved by each change of the reference. Returns the
+/// worst relative deviation; `step_fraction` of the range above the middle is the step.
+template <class Ctrl, class C>
+double deviation_from_hand_loop(Ctrl& ctrl, const C& comp, bool feedforward, double step_fraction, double& final_speed, double& target) {
   const CompensatorInput<double> op{kg_per_s(0.1), kg_per_s(0.1 / 14.7), Pa(ref::compensator_p_amb), kelvin(ref::compensator_t_amb)};
   const auto range = comp.range(op);
-  const double w0 = 0.5 * (range.open.value() + range.closed.value()), w1 = w0 + 0.2 * (range.closed.value() - w0);
+  const double w0 = 0.5 * (range.open.value() + range.closed.value()), w1 = w0 + step_fraction * (range.closed.value() - w0);
   Plant plant;
   plant.w = w0;
-  ctrl->reset(comp.inverse(rad_per_s(w0), op).position, op);
-  // the same loop by hand, on the virtual signal only: PI (4.46) on 1/(sT+1) under ZOH
-  double ref_w = w0, ref_i = w0, worst = 0;
+  ctrl.reset(comp.inverse(rad_per_s(w0), op).position, op);
+  double ref_w = w0, ref_i = w0, r_prev = w0, worst = 0;
   const double kp = pi_params.Kp, ki = pi_params.Kp * Ts / pi_params.Ti;
   for (int k = 0; k < 300; ++k) {
     const double r = k < 10 ? w0 : w1;
-    const auto out = ctrl->step({rad_per_s(r), rad_per_s(plant.w), op});
+    const auto out = ctrl.step({rad_per_s(r), rad_per_s(plant.w), op});
     REQUIRE(out.saturation == CompensatorSaturation::none);
+    if (feedforward) ref_i += r - r_prev;
+    r_prev = r;
     const double e = r - ref_w;
     ref_i += ki * e;
     const double v = kp * e + ref_i;
@@ -72,9 +75,22 @@ TEMPLATE_TEST_CASE("through an exact compensator the speed loop is the linear lo
     plant.step(comp, out.position.value(), op);
     worst = std::max(worst, std::abs(plant.w - ref_w) / w0);
   }
+  final_speed = plant.w;
+  target = w1;
+  return worst;
+}
+}  // namespace
+
+TEMPLATE_TEST_CASE("through an exact compensator the speed loop is the linear loop of the virtual signal",
+                   "[control][speed_controller]", EmpiricalCompensator<double>, PhysicalCompensator<double>) {
+  const TestType comp = make<TestType>();
+  auto ctrl = design_speed_controller(pi_params, pid_options, comp);
+  REQUIRE(ctrl);
+  double w = 0, w1 = 0;
+  const double worst = deviation_from_hand_loop(*ctrl, comp, false, 0.2, w, w1);
   INFO("worst relative deviation from the linear loop " << worst);
   CHECK(worst < 1e-9);
-  CHECK(plant.w == Approx(w1).epsilon(1e-6));  // no static error
+  CHECK(w == Approx(w1).epsilon(1e-6));  // no static error
 }
 
 TEST_CASE("anti-windup through f_turb: the wastegate leaves the closed stop as soon as the request falls",
@@ -112,16 +128,60 @@ TEST_CASE("anti-windup through f_turb: the wastegate leaves the closed stop as s
   CHECK(p1.w == Approx(0.7 * w_closed).epsilon(1e-4));
 }
 
+TEMPLATE_TEST_CASE("with the reference fed forward, the loop of the virtual signal is u~ = N_ref + PI(e)",
+                   "[control][speed_controller]", EmpiricalCompensator<double>, PhysicalCompensator<double>) {
+  const TestType comp = make<TestType>();
+  auto ctrl = design_speed_controller<SpeedLoopStructure::reference_feedforward>(pi_params, pid_options, comp);
+  REQUIRE(ctrl);
+  double w = 0, w1 = 0;
+  const double worst = deviation_from_hand_loop(*ctrl, comp, true, 0.1, w, w1);
+  INFO("worst relative deviation from u~ = N_ref + PI(e) " << worst);
+  CHECK(worst < 1e-9);
+  CHECK(w == Approx(w1).epsilon(1e-6));
+  // and it is not the feedback loop: the same hand loop without the feedforward departs from it
+  auto again = design_speed_controller<SpeedLoopStructure::reference_feedforward>(pi_params, pid_options, comp);
+  CHECK(deviation_from_hand_loop(*again, comp, false, 0.1, w, w1) > 1e-3);
+}
+
+TEST_CASE("with the reference fed forward the integrator stands still at the closed stop and no back-calculation pulls it",
+          "[control][speed_controller]") {
+  const auto comp = make<EmpiricalCompensator<double>>();
+  const CompensatorInput<double> op{kg_per_s(0.1), kg_per_s(0.0), Pa(1e5), kelvin(298.0)};
+  const double w_closed = comp.range(op).closed.value();
+  PidOptions wide = pid_options;  // the PID's own limits out of reach: only f_turb^-1 saturates
+  wide.output_max = 1e6;
+  auto ctrl = *design_speed_controller<SpeedLoopStructure::reference_feedforward>(pi_params, wide, comp);
+  const double w0 = 0.9 * w_closed;
+  ctrl.reset(comp.inverse(rad_per_s(w0), op).position, op);
+  const double i0 = ctrl.pid().integrator();
+  CHECK(i0 == Approx(w0).epsilon(1e-9));
+  // an unreachable reference: the first step moves the integrator by the reference's change (from
+  // the primed w0) and integrates (nothing was saturated before it); every later one holds, and
+  // the integrator is not pulled towards f_turb(0) - P
+  (void)ctrl.step({rad_per_s(w0), rad_per_s(w0), op});  // primes the reference at w0
+  REQUIRE(ctrl.pid().integrator() == Approx(i0).epsilon(1e-12));
+  const double r = 1.3 * w_closed, ki = pi_params.Kp * Ts / pi_params.Ti;
+  for (int k = 0; k < 50; ++k) {
+    const auto o = ctrl.step({rad_per_s(r), rad_per_s(w0), op});
+    CHECK(o.saturation == CompensatorSaturation::closed);
+    CHECK(ctrl.pid().integrator() == Approx(i0 + (r - w0) + ki * (r - w0)).epsilon(1e-12));
+  }
+  // the error turns: the integrator moves again, by the new reference's change and down
+  (void)ctrl.step({rad_per_s(0.95 * w0), rad_per_s(w0), op});
+  CHECK(ctrl.pid().integrator() == Approx(i0 + (0.95 * w0 - w0) + ki * (r - w0) + ki * (0.95 * w0 - w0)).epsilon(1e-12));
+}
+
 TEMPLATE_TEST_CASE("the speed controller steps without allocating and stays within the travel for any input",
                    "[control][speed_controller][hostile]", float, double) {
   using T = TestType;
-  auto ctrl = *design_speed_controller(pi_params, pid_options, *design_physical_compensator<T>(physical()));
+  const auto comp = *design_physical_compensator<T>(physical());
+  auto feedback = *design_speed_controller(pi_params, pid_options, comp);
+  auto feedforward = *design_speed_controller<SpeedLoopStructure::reference_feedforward>(pi_params, pid_options, comp);
   const T nan = std::numeric_limits<T>::quiet_NaN(), inf = std::numeric_limits<T>::infinity();
   const std::vector<T> values{nan, inf, -inf, T(0), T(-1), T(0.1), T(8000), T(1e30)};
   bool ok = true;
   std::size_t counted = 0;
-  {
-    test::AllocationGuard guard;
+  auto check = [&](auto& ctrl) {
     for (T r : values)
       for (T y : values)
         for (T m : values) {
@@ -129,6 +189,11 @@ TEMPLATE_TEST_CASE("the speed controller steps without allocating and stays with
           const T u = out.position.value();
           ok = ok && std::isfinite(u) && u >= T(0) && u <= T(1) && std::isfinite(out.virtual_speed.value());
         }
+  };
+  {
+    test::AllocationGuard guard;
+    check(feedback);
+    check(feedforward);
     counted = guard.allocations();
   }
   CHECK(ok);

@@ -6,13 +6,17 @@
 //   every fast step (e.g. 1 ms):
 //     duty      = servo(u_wg, wastegate position sensor)                           wastegate_servo.hpp
 //
-// It is `Cascade<Every<N, Cascade<BoostLoop<F1, FBoost>, SpeedController<Comp>>>, Servo>` with
+// It is `Cascade<Every<N, Cascade<BoostLoop<F1, FBoost>, SpeedController<Comp, S>>>, Servo>` with
 // the signals routed from one bundle (ecu_signals.hpp), and two couplings the plain chain does
 // not have:
 //   - F_boost's conditional integrator (4.26) sees the position the speed loop commanded last;
 //   - until the servo has found its end stops (and in its fault state), the speed loop is held
 //     at the open wastegate and F_boost at zero correction, so that the loops start bumplessly
 //     when the servo starts to follow.
+//
+// The speed loop's structure S is reference_feedforward by default (N_ref fed forward through
+// f_turb^-1, conditional integration at the stops; speed_controller.hpp); `feedback` is the
+// thesis' loop of Fig. 4.20 as published.
 //
 // Swapping a method is a change of one type:
 //   BoostController<PhysicalSetpoint<float>, ConditionalIntegrator<float>, EmpiricalCompensator<float>>
@@ -36,13 +40,14 @@
 namespace spool {
 
 template <class Setpoint, class Correction, Compensator Comp, class Servo = WastegateServo<typename Setpoint::scalar>,
-          std::uint32_t N = 10, class Signals = EcuSignals<typename Setpoint::scalar>>
+          std::uint32_t N = 10, class Signals = EcuSignals<typename Setpoint::scalar>,
+          SpeedLoopStructure SpeedLoop = SpeedLoopStructure::reference_feedforward>
   requires(detail::check_ecu_signals<Signals, typename Setpoint::scalar>())
 class BoostController {
  public:
   using scalar = typename Setpoint::scalar;
   using boost_loop_type = BoostLoop<Setpoint, Correction>;
-  using speed_loop_type = SpeedController<Comp>;
+  using speed_loop_type = SpeedController<Comp, SpeedLoop>;
   using slow_loops_type = Every<N, Cascade<boost_loop_type, speed_loop_type>>;
   using chain_type = Cascade<slow_loops_type, Servo>;
   using servo_type = Servo;

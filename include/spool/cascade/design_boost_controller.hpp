@@ -50,16 +50,18 @@ struct BoostTuning {
   units::Time<double> boost_time_constant = units::ms(600.0);  ///< Tc of (4.25), or of K_I for the conditional integrator
   units::AngularVelocity<double> speed_ceiling;                ///< the turbo-overspeed ceiling on omega_ref
   double derivative_filter = 0.1;                              ///< mu of (4.45)
-  /// kb of the speed PID's anti-windup (pid.hpp). Small: while f_turb^-1 holds the wastegate shut
-  /// the integrator keeps its value, so that the wastegate stays shut until the speed is close to
-  /// its reference (with kb = 1 it reopens as soon as the proportional part falls)
+  /// kb of the speed PID's anti-windup (pid.hpp). In the feedback structure it is the
+  /// back-calculation through f_turb; small, so that while f_turb^-1 holds the wastegate shut the
+  /// integrator keeps its value and the wastegate stays shut until the speed is close to its
+  /// reference (with kb = 1 it reopens as soon as the proportional part falls). In the
+  /// reference_feedforward structure only the PID's own limits use it.
   double speed_back_calculation = 0.05;
   bool speed_derivative = true;                                ///< the D of (4.42); false: the PI with the same Kp and Ti
   bool derivative_on_measurement = true;                       ///< no derivative kick on set-point jumps
   double correction_limit = 0.25;                              ///< |omega_comp| at most this fraction of the ceiling
   std::uint32_t hold_samples = 5;                              ///< of (4.26)
   /// F_boost stands still while |omega_ref - N_t| exceeds this (boost_loop.hpp); infinite: never
-  units::AngularVelocity<double> inner_band = units::AngularVelocity<double>::from_value(300.0);
+  units::AngularVelocity<double> inner_band = units::AngularVelocity<double>::from_value(200.0);
   double position_tolerance = 0.005;                           ///< of (4.26)
   WastegateServoOptions servo{};                               ///< its sample_time is set to fast_period
 };
@@ -118,7 +120,7 @@ template <class Controller>
   if (!speed) return make_error(speed.error().code, fn + "F_speed: " + speed.error().message);
   d.speed = *speed;
   if (!t.speed_derivative) d.speed.Td = 0.0;
-  auto speed_loop = design_speed_controller(
+  auto speed_loop = design_speed_controller<Controller::speed_loop_type::structure>(
       d.speed, PidOptions{units::seconds(slow), t.derivative_filter, 0.0, ceiling, t.derivative_on_measurement, t.speed_back_calculation},
       compensator);
   if (!speed_loop) return make_error(speed_loop.error().code, fn + speed_loop.error().message);

@@ -83,6 +83,13 @@ class Pid {
     u_ = std::clamp(a, c_.u_min, c_.u_max);
   }
 
+  /// Moves the integrator by `delta` (within its range): a feedforward that enters through the
+  /// integrator, so that the next output carries it and the anti-windup acts on the sum.
+  constexpr void shift(output_signal delta) noexcept {
+    const T d = delta.value();
+    if (std::isfinite(d)) i_ = std::clamp(i_ + d, c_.i_min, c_.i_max);
+  }
+
   /// Ports for spool::cascade (spool/compose/ports.hpp).
   static constexpr auto& reference_of(input& in) noexcept { return in.reference; }
   static constexpr const auto& command_of(const output& out) noexcept { return out.u; }
