@@ -40,7 +40,7 @@ if(SPOOL_BUILD_TESTS)
   set_tests_properties(example.engine_closed_loop PROPERTIES PASS_REGULAR_EXPRESSION "worst engine state" LABELS example)
   add_test(NAME example.boost_step COMMAND boost_step --json --out ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(example.boost_step PROPERTIES PASS_REGULAR_EXPRESSION "\"physical_limit_t90_s\"" LABELS example)
-  # the sweep (about 30 experiments): not in the sanitizer preset, where it takes minutes
+  # the sweep (seven steps, four controllers each): not in the sanitizer preset, where it takes minutes
   add_test(NAME example.boost_sweep COMMAND boost_step --sweep --out ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(example.boost_sweep PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*boost_sweep.csv" LABELS "example;sweep")
   add_test(NAME example.actuator_pd COMMAND actuator_pd)

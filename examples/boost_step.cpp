@@ -17,8 +17,10 @@
 // boost_step.png.
 // --sweep runs the steps of the sweep (wide-open throttle, steps of 40, 60 and 80 kPa at 2000 and
 // 3000 rpm, and the thesis' 170 -> 210 kPa at 3000 rpm and 1.59 g/rev), each with the
-// three set points (IMC F_boost) and the baseline, and writes one row per experiment to
-// boost_sweep.csv (and prints them).
+// three set points (IMC F_boost) and the baseline, and writes one row per step and controller to
+// boost_sweep.csv (and prints them). The tuning and throttle options apply to the sweep; the
+// step and controller options (--rpm ... --boost, --all, --json) do not.
+// --all's row "Fig. 4.20 loop" is always the physical set point with the IMC F_boost.
 #include <spool/sim/boost_design.hpp>
 #include <spool/sim/boost_step.hpp>
 
@@ -52,11 +54,11 @@ struct Row {
 };
 
 void print_table(const std::vector<Row>& rows, double limit) {
-  std::printf("%-28s %8s %8s %9s %9s %9s %9s %7s %9s\n", "controller", "t90 [s]", "t90/lim", "overshoot", "settle[s]", "ss [kPa]",
+  std::printf("%-32s %8s %8s %9s %9s %9s %9s %7s %9s\n", "controller", "t90 [s]", "t90/lim", "overshoot", "settle[s]", "ss [kPa]",
               "osc", "travel", "N_pk[k/s]");
   for (const auto& r : rows) {
     const auto& m = r.result.metrics;
-    std::printf("%-28s %8.3f %8.2f %8.1f%% %9.3f %9.2f %8.1f%% %7.2f %9.2f\n", r.name.c_str(), m.rise_time_90, m.rise_time_90 / limit,
+    std::printf("%-32s %8.3f %8.2f %8.1f%% %9.3f %9.2f %8.1f%% %7.2f %9.2f\n", r.name.c_str(), m.rise_time_90, m.rise_time_90 / limit,
                 100 * m.overshoot, m.settling_time - m.rise_time_90, m.steady_state_error / 1e3, 100 * m.oscillation, m.wastegate_travel,
                 m.turbo_speed_peak / 1e3);
   }
@@ -276,6 +278,10 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "boost_step: unknown or incomplete option %s\n", a.c_str());
       return 2;
     }
+  }
+  if (sweep && (json || all)) {
+    std::fprintf(stderr, "boost_step: --sweep writes its own rows as CSV; --json and --all do not apply to it\n");
+    return 2;
   }
   const plant::MeanValueEngine engine;
   if (sweep) return run_sweep(engine, o, tuning, baseline_tuning, out + "/boost_sweep.csv");

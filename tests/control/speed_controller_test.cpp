@@ -138,37 +138,89 @@ TEMPLATE_TEST_CASE("with the reference fed forward, the loop of the virtual sign
   INFO("worst relative deviation from u~ = N_ref + PI(e) " << worst);
   CHECK(worst < 1e-9);
   CHECK(w == Approx(w1).epsilon(1e-6));
-  // and it is not the feedback loop: the same hand loop without the feedforward departs from it
-  auto again = design_speed_controller<SpeedLoopStructure::reference_feedforward>(pi_params, pid_options, comp);
-  CHECK(deviation_from_hand_loop(*again, comp, false, 0.1, w, w1) > 1e-3);
+  // and the feedback loop is not it: it departs from the hand loop with the feedforward
+  auto feedback = design_speed_controller(pi_params, pid_options, comp);
+  CHECK(deviation_from_hand_loop(*feedback, comp, true, 0.1, w, w1) > 1e-3);
 }
 
-TEST_CASE("with the reference fed forward the integrator stands still at the closed stop and no back-calculation pulls it",
+TEST_CASE("with the reference fed forward, reset() adds the first reference whole and an out-of-range reference is clamped",
           "[control][speed_controller]") {
   const auto comp = make<EmpiricalCompensator<double>>();
   const CompensatorInput<double> op{kg_per_s(0.1), kg_per_s(0.0), Pa(1e5), kelvin(298.0)};
-  const double w_closed = comp.range(op).closed.value();
-  PidOptions wide = pid_options;  // the PID's own limits out of reach: only f_turb^-1 saturates
+  const auto range = comp.range(op);
+  const double w0 = 0.5 * (range.open.value() + range.closed.value()), y = 0.999 * w0;
+  const double kp = pi_params.Kp, ki = pi_params.Kp * Ts / pi_params.Ti;
+  auto ctrl = *design_speed_controller<SpeedLoopStructure::reference_feedforward>(pi_params, pid_options, comp);
+  ctrl.reset();  // the integrator at 0: the first step is N_ref + Kp e + ki e
+  const auto first = ctrl.step({rad_per_s(w0), rad_per_s(y), op});
+  REQUIRE(first.saturation == CompensatorSaturation::none);
+  CHECK(first.virtual_speed.value() == Approx(w0 + kp * (w0 - y) + ki * (w0 - y)).epsilon(1e-12));
+  CHECK(ctrl.pid().integrator() == Approx(w0 + ki * (w0 - y)).epsilon(1e-12));
+  // at the closed stop (the steps hold), a reference far above the PID's range (30000 rad/s)
+  // counts as 30000, so the way back takes off what was added
+  const double w_closed = range.closed.value(), r1 = 1.02 * w_closed;
+  REQUIRE(r1 < pid_options.output_max);
+  ctrl.reset(comp.inverse(rad_per_s(w0), op).position, op);
+  (void)ctrl.step({rad_per_s(w0), rad_per_s(w0), op});  // primes at w0, no error: I = w0
+  REQUIRE(ctrl.step({rad_per_s(r1), rad_per_s(w0), op}).saturation == CompensatorSaturation::closed);
+  CHECK(ctrl.pid().integrator() == Approx(r1 + ki * (r1 - w0)).epsilon(1e-12));
+  (void)ctrl.step({rad_per_s(1e9), rad_per_s(w0), op});
+  CHECK(ctrl.pid().integrator() == Approx(pid_options.output_max));  // the integrator's own limit
+  (void)ctrl.step({rad_per_s(r1), rad_per_s(w0), op});
+  // r1 again: the integral of the one error sample went to the limit, the feedforward did not
+  // (without the clamp the way back would take off 1e9 and leave the integrator at 0)
+  CHECK(ctrl.pid().integrator() == Approx(r1).epsilon(1e-12));
+}
+
+TEST_CASE("the reference-feedforward structure needs integral action", "[control][speed_controller]") {
+  const auto comp = make<EmpiricalCompensator<double>>();
+  const auto c = design_speed_controller<SpeedLoopStructure::reference_feedforward>(PidParameters{2.5, INFINITY, 0.0}, pid_options, comp);
+  REQUIRE_FALSE(c);
+  CHECK(c.error().code == Errc::invalid_argument);
+  CHECK_THAT(c.error().message, Catch::Contains("needs integral action"));
+  CHECK(design_speed_controller(PidParameters{2.5, INFINITY, 0.0}, pid_options, comp).has_value());  // the feedback loop may be a P
+}
+
+namespace {
+/// The reference-feedforward loop, with the PID's own limits out of reach so that only f_turb^-1
+/// saturates, started bumplessly at w0 and primed there; then 50 steps of the unreachable
+/// reference r: the first moves the integrator by r - w0 and integrates (nothing was saturated
+/// before it), every later one holds, and no back-calculation pulls the integrator towards the
+/// stop's f_turb - P. Returns the loop and its integrator at the start.
+template <class C>
+auto held_at_the_stop(const C& comp, const CompensatorInput<double>& op, double w0, double r, CompensatorSaturation stop) {
+  PidOptions wide = pid_options;
+  wide.output_min = -1e6;
   wide.output_max = 1e6;
   auto ctrl = *design_speed_controller<SpeedLoopStructure::reference_feedforward>(pi_params, wide, comp);
-  const double w0 = 0.9 * w_closed;
   ctrl.reset(comp.inverse(rad_per_s(w0), op).position, op);
-  const double i0 = ctrl.pid().integrator();
+  (void)ctrl.step({rad_per_s(w0), rad_per_s(w0), op});  // primes the reference at w0, no error
+  const double i0 = ctrl.pid().integrator(), ki = pi_params.Kp * Ts / pi_params.Ti;
   CHECK(i0 == Approx(w0).epsilon(1e-9));
-  // an unreachable reference: the first step moves the integrator by the reference's change (from
-  // the primed w0) and integrates (nothing was saturated before it); every later one holds, and
-  // the integrator is not pulled towards f_turb(0) - P
-  (void)ctrl.step({rad_per_s(w0), rad_per_s(w0), op});  // primes the reference at w0
-  REQUIRE(ctrl.pid().integrator() == Approx(i0).epsilon(1e-12));
-  const double r = 1.3 * w_closed, ki = pi_params.Kp * Ts / pi_params.Ti;
   for (int k = 0; k < 50; ++k) {
     const auto o = ctrl.step({rad_per_s(r), rad_per_s(w0), op});
-    CHECK(o.saturation == CompensatorSaturation::closed);
+    CHECK(o.saturation == stop);
+    CHECK(o.position.value() == (stop == CompensatorSaturation::closed ? 0.0 : 1.0));
     CHECK(ctrl.pid().integrator() == Approx(i0 + (r - w0) + ki * (r - w0)).epsilon(1e-12));
   }
-  // the error turns: the integrator moves again, by the new reference's change and down
-  (void)ctrl.step({rad_per_s(0.95 * w0), rad_per_s(w0), op});
-  CHECK(ctrl.pid().integrator() == Approx(i0 + (0.95 * w0 - w0) + ki * (r - w0) + ki * (0.95 * w0 - w0)).epsilon(1e-12));
+  return std::pair{ctrl, i0};
+}
+}  // namespace
+
+TEST_CASE("with the reference fed forward the integrator stands still at a stop and no back-calculation pulls it",
+          "[control][speed_controller]") {
+  const auto comp = make<EmpiricalCompensator<double>>();
+  const CompensatorInput<double> op{kg_per_s(0.1), kg_per_s(0.0), Pa(1e5), kelvin(298.0)};
+  const auto range = comp.range(op);
+  const double ki = pi_params.Kp * Ts / pi_params.Ti;
+  SECTION("closed, and the integrator moves again when the error turns") {
+    const double w0 = 0.9 * range.closed.value(), r = 1.3 * range.closed.value();
+    auto [ctrl, i0] = held_at_the_stop(comp, op, w0, r, CompensatorSaturation::closed);
+    // by the new reference's change, and down
+    (void)ctrl.step({rad_per_s(0.95 * w0), rad_per_s(w0), op});
+    CHECK(ctrl.pid().integrator() == Approx(i0 + (0.95 * w0 - w0) + ki * (r - w0) + ki * (0.95 * w0 - w0)).epsilon(1e-12));
+  }
+  SECTION("open") { (void)held_at_the_stop(comp, op, 1.5 * range.open.value(), 0.3 * range.open.value(), CompensatorSaturation::open); }
 }
 
 TEMPLATE_TEST_CASE("the speed controller steps without allocating and stays within the travel for any input",

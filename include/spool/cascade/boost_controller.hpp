@@ -2,7 +2,8 @@
 //
 //   every N fast steps (the boost and speed loops, e.g. 10 ms):
 //     omega_ref = clamp(f1(p_ref, m_ref) + F_boost(p_ref - p_ic), 0, omega_max)   boost_loop.hpp
-//     u_wg      = f_turb^-1(F_speed(omega_ref - N_t), m_a, m_f)                    speed_controller.hpp
+//     u_wg      = f_turb^-1(omega_ref + F_speed(omega_ref - N_t), m_a, m_f)        speed_controller.hpp
+//                 (without the first omega_ref in the thesis' feedback structure)
 //   every fast step (e.g. 1 ms):
 //     duty      = servo(u_wg, wastegate position sensor)                           wastegate_servo.hpp
 //

@@ -84,7 +84,8 @@ class Pid {
   }
 
   /// Moves the integrator by `delta` (within its range): a feedforward that enters through the
-  /// integrator, so that the next output carries it and the anti-windup acts on the sum.
+  /// integrator, so that the next output computed carries it and the anti-windup acts on the
+  /// sum (an output held for a non-finite input does not).
   constexpr void shift(output_signal delta) noexcept {
     const T d = delta.value();
     if (std::isfinite(d)) i_ = std::clamp(i_ + d, c_.i_min, c_.i_max);

@@ -9,17 +9,23 @@
 // That is SpeedLoopStructure::feedback, the thesis' loop. SpeedLoopStructure::reference_feedforward
 // adds the reference to the virtual signal and replaces the back-calculation by conditional
 // integration:
-//   I[k]    += N_ref[k] - N_ref[k-1]                 before the PID's step, so that
-//   u~[k]    = N_ref[k] + PID(N_ref - N_t)
+//   I[k]    += R[k] - R[k-1]    before the PID's step, R = N_ref clamped to the PID's output
+//                               range, so that
+//   u~[k]    = R[k] + PID(N_ref - N_t)   the PID's integrator holding R plus its own integral
 //   the PID's integrator stands still while f_turb^-1 held the wastegate at a stop on the
 //   last step and the error pushes further towards it
+// After reset() the integrator starts from its reset value and the first reference is added
+// whole; after the bumpless reset(position) the integrator holds f_turb(position) and the
+// feedforward counts from the first reference on. It needs integral action (a finite Ti): the
+// feedforward lives in the integrator.
 // f_turb^-1 makes the static gain from u~ to N_t one, so N_ref is the exact steady input for a
 // new reference. After a large step the wastegate stays shut until the speed is near its
 // reference and then goes to the new position. In the feedback loop it reopens early: its
 // integrator still holds the old speed, and the back-calculation pulls it towards
 // f_turb(0) - P while the wastegate is shut, so the wastegate opens as soon as P falls. The
 // feedforward enters through the integrator: a bumpless reset and the PID's own limits act on
-// the sum. The structure is a template parameter, so the feedback loop costs nothing for it.
+// the sum. The structure is a template parameter: the feedback loop's step is the one it had
+// before the structure existed (it carries three members of state it does not use).
 //
 // The compensator is a type parameter: EmpiricalCompensator<T> or PhysicalCompensator<T, ...>,
 // or anything that models spool::Compensator. The virtual signal's limits are the PID's
@@ -27,6 +33,7 @@
 // operating point, which moves with the air flow, is enforced by the inverse.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <concepts>
 
@@ -60,7 +67,9 @@ class SpeedController {
   };
 
   SpeedController() noexcept = default;
-  SpeedController(const pid_type& pid, const C& compensator) noexcept : pid_(pid), compensator_(compensator) {}
+  SpeedController(const pid_type& pid, const C& compensator) noexcept : pid_(pid), compensator_(compensator) {
+    start_from_integrator();
+  }
 
   [[nodiscard]] output step(const input& in) noexcept {
     if constexpr (S == SpeedLoopStructure::feedback) {
@@ -71,8 +80,10 @@ class SpeedController {
     } else {
       const scalar r = in.reference.value();
       if (std::isfinite(r)) {
-        if (primed_) pid_.shift(units::AngularVelocity<scalar>::from_value(r - last_reference_));
-        last_reference_ = r;
+        const auto& c = pid_.coefficients();
+        const scalar rc = std::clamp(r, c.u_min, c.u_max);
+        if (primed_) pid_.shift(units::AngularVelocity<scalar>::from_value(rc - last_reference_));
+        last_reference_ = rc;
         primed_ = true;
       }
       const scalar e = r - in.measurement.value();
@@ -91,20 +102,24 @@ class SpeedController {
 
   void reset() noexcept {
     pid_.reset();
-    forget();
+    start_from_integrator();
   }
-  /// Bumpless start at a known position: the integrator takes f_turb(position).
+  /// Bumpless start at a known position: the integrator takes f_turb(position) (and, with the
+  /// reference fed forward, the first reference is not added to it).
   void reset(units::Ratio<scalar> position, const CompensatorInput<scalar>& op) noexcept {
     pid_.reset(compensator_.speed(position, op));
-    forget();
+    primed_ = false;
+    last_saturation_ = CompensatorSaturation::none;
   }
 
   [[nodiscard]] const pid_type& pid() const noexcept { return pid_; }
   [[nodiscard]] const C& compensator() const noexcept { return compensator_; }
 
  private:
-  void forget() noexcept {
-    primed_ = false;
+  /// The first reference is added to the integrator whole.
+  void start_from_integrator() noexcept {
+    last_reference_ = pid_.integrator();
+    primed_ = true;
     last_saturation_ = CompensatorSaturation::none;
   }
 
@@ -123,6 +138,12 @@ template <SpeedLoopStructure S = SpeedLoopStructure::feedback, Compensator C>
                                                                       const C& compensator) {
   auto pid = design_pid<typename C::scalar, units::si::angular_velocity>(p, o);
   if (!pid) return make_error(pid.error().code, "design_speed_controller: " + pid.error().message);
+  if constexpr (S == SpeedLoopStructure::reference_feedforward) {
+    if (!std::isfinite(p.Ti))
+      return make_error(Errc::invalid_argument,
+                        "design_speed_controller: the reference-feedforward structure needs integral action (a finite Ti): "
+                        "the feedforward is carried by the integrator");
+  }
   return SpeedController<C, S>(*pid, compensator);
 }
 
