@@ -81,10 +81,8 @@ void print_json(const BoostStepOptions& o, double limit, const std::vector<Row>&
   std::printf("}}\n");
 }
 struct Experiment {
-  BoostCalibration calibration;
   std::vector<Row> rows;  ///< the cascades, then the baseline
-  BoostStepResult limit;
-  double limit_t90 = NAN;
+  BoostStepResult limit;  ///< the physical limit
 };
 
 /// Calibrates on the engine model at the experiment's operating point, runs the physical limit,
@@ -104,7 +102,7 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
     std::fprintf(stderr, "boost_step: %s\n", cal.error().message.c_str());
     return std::nullopt;
   }
-  Experiment x{*cal, {}, {}, NAN};
+  Experiment x;
   const auto& d = cal->dynamics;
   if (verbose) {
     std::printf("calibration on the engine model:\n");
@@ -132,7 +130,6 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
     std::fprintf(stderr, "boost_step: %s\n", limit.error().message.c_str());
     return std::nullopt;
   }
-  x.limit_t90 = limit->metrics.rise_time_90;
   x.limit = std::move(*limit);
 
   auto run_cascade = [&](const std::string& name, auto tag) -> bool {
@@ -227,11 +224,12 @@ int run_sweep(const plant::MeanValueEngine& engine, const BoostStepOptions& base
       std::fclose(f);
       return 1;
     }
+    const double limit_t90 = x->limit.metrics.rise_time_90;
     for (const auto& r : x->rows) {
       const auto& m = r.result.metrics;
       char line[512];
       std::snprintf(line, sizeof line, "%.0f,%.2f,%.0f,%.0f,%s,%.3f,%.3f,%.2f,%.4f,%.3f,%.2f,%.4f,%.2f,%.0f\n", s.rpm, s.load * 1e3,
-                    s.from / 1e3, s.to / 1e3, r.name.c_str(), x->limit_t90, m.rise_time_90, m.rise_time_90 / x->limit_t90, m.overshoot,
+                    s.from / 1e3, s.to / 1e3, r.name.c_str(), limit_t90, m.rise_time_90, m.rise_time_90 / limit_t90, m.overshoot,
                     m.settling_time - m.rise_time_90, m.steady_state_error / 1e3, m.oscillation, m.wastegate_travel, m.turbo_speed_peak);
       std::fputs(line, f);
       std::fputs(line, stdout);
@@ -294,7 +292,7 @@ int main(int argc, char** argv) {
   if (!x) return 1;
   const auto& rows = x->rows;
   const auto& limit = x->limit;
-  const double t_limit = x->limit_t90;
+  const double t_limit = limit.metrics.rise_time_90;
 
   if (json) {
     print_json(o, t_limit, rows);

@@ -331,8 +331,9 @@ void compensator_case(const std::string& base, const std::string& scalar_name, c
   count_steps(base + "_forward/" + scalar_name + "/nonfinite", forward, nonfinite);
 
   // the speed loop: PI on 1/(0.25 s + 1) at 10 ms, through this compensator
-  auto ctrl = design_speed_controller(PidParameters{2.5, 0.25, 0.0}, PidOptions{seconds(0.01), 0.1, 0.0, 30000.0, false, 1.0}, comp)
-                  .value();
+  const PidParameters pi{2.5, 0.25, 0.0};
+  const PidOptions pi_options{seconds(0.01), 0.1, 0.0, 30000.0, false, 1.0};
+  auto ctrl = design_speed_controller(pi, pi_options, comp).value();
   using CIn = typename decltype(ctrl)::input;
   std::vector<CIn> c_tracking, c_saturated, c_nonfinite;
   for (std::size_t k = 0; k < n; ++k) {
@@ -346,9 +347,7 @@ void compensator_case(const std::string& base, const std::string& scalar_name, c
   count_steps(loop + "/saturated", ctrl, c_saturated);
   count_steps(loop + "/nonfinite", ctrl, c_nonfinite);
   // the same loop with the reference fed forward (the boost controller's structure)
-  auto ff = design_speed_controller<SpeedLoopStructure::reference_feedforward>(
-                PidParameters{2.5, 0.25, 0.0}, PidOptions{seconds(0.01), 0.1, 0.0, 30000.0, false, 1.0}, comp)
-                .value();
+  auto ff = design_speed_controller<SpeedLoopStructure::reference_feedforward>(pi, pi_options, comp).value();
   const std::string ff_loop = "speed_controller_" + base.substr(base.find('_') + 1) + "_feedforward/" + scalar_name;
   using FIn = typename decltype(ff)::input;
   auto as_ff = [](const std::vector<CIn>& v) {
