@@ -1,12 +1,13 @@
 # The two commands of the README. Each installs what is missing, configures, builds and runs.
 #   make demo   a boost step on the engine model: the cascade against the baseline, a table and a plot
 #   make test   the whole test suite (ctest, exits non-zero on any failure)
+# and for performance work: `make bench` (Google Benchmark), `make cortex-m4` (the ECU-core build)
 # Presets live in CMakePresets.json; `make build PRESET=clang` builds any of them.
 
 PRESET ?= release
 CMAKE  ?= cmake
 
-.PHONY: demo test deps build bench clean
+.PHONY: demo test deps build bench cortex-m4 clean
 
 deps:
 	@scripts/install-deps.sh
@@ -29,6 +30,13 @@ bench: deps
 	$(CMAKE) --preset bench
 	$(CMAKE) --build --preset bench
 	./build/bench/benchmarks/spool_benchmarks --benchmark_repetitions=5 --benchmark_out=build/bench/benchmarks.json --benchmark_out_format=json
+
+# the composed controller for an ARM Cortex-M4F: sizes, stack and, under qemu, instructions per
+# step, against benchmarks/cortex_m4/budget.tsv (needs scripts/install-deps.sh --cortex-m4)
+cortex-m4:
+	@scripts/install-deps.sh --cortex-m4
+	$(CMAKE) -S benchmarks/cortex_m4 -B build/cortex-m4 >/dev/null
+	$(CMAKE) --build build/cortex-m4 --target cortex_m4_report
 
 clean:
 	rm -rf build

@@ -17,7 +17,8 @@ spool_warnings(spool_benchmarks)
 # Counts are always taken on -O2 code, the benchmark build's optimisation, whatever the
 # preset; the committed budget is for g++ 12 on x86-64.
 find_path(VALGRIND_INCLUDE_DIR valgrind/callgrind.h REQUIRED)
-add_executable(spool_icount icount/icount_main.cpp icount/engine_case.cpp icount/closed_loop_case.cpp)
+add_executable(spool_icount icount/icount_main.cpp icount/engine_case.cpp icount/closed_loop_case.cpp
+  icount/boost_controller_case.cpp)
 target_link_libraries(spool_icount PRIVATE spool::spool benchmark::benchmark)
 target_include_directories(spool_icount PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} SYSTEM ${VALGRIND_INCLUDE_DIR})
 target_compile_options(spool_icount PRIVATE -O2)

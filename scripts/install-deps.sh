@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
 # Installs the Debian packages spool needs that are missing, and nothing else.
 #   scripts/install-deps.sh         what `make demo` and `make test` need
-#   scripts/install-deps.sh --ci    also clang 14 with its sanitizer runtime (CI's extra builds)
+#   scripts/install-deps.sh --cortex-m4   also the ARM cross-compiler, newlib and qemu (make cortex-m4)
+#   scripts/install-deps.sh --ci    all of it: also clang 14 with its sanitizer runtime (CI's extra builds)
 set -euo pipefail
 
 packages=(cmake make g++ libeigen3-dev libboost-dev catch2 libbenchmark-dev valgrind python3 gnuplot-nox)
 if [[ "${1:-}" == "--ci" ]]; then
   packages+=(clang-14 libclang-rt-14-dev)
+fi
+if [[ "${1:-}" == "--ci" || "${1:-}" == "--cortex-m4" ]]; then
+  packages+=(gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm)
 fi
 
 missing=()

@@ -43,4 +43,29 @@ template <class B>
   std::printf("%s\n", label.c_str());
 }
 
+/// As count_steps, but counts only the steps k with `selected[k]` (e.g. the steps of a
+/// multi-rate block that run its slow loops), so that the costliest step of a cycle is
+/// seen apart from the mean. Collection is switched on and off around each selected step.
+template <class B>
+[[gnu::noinline]] void count_selected_steps(const std::string& case_name, B& block, const std::vector<typename B::input>& inputs,
+                                            const std::vector<bool>& selected) {
+  for (const auto& in : inputs) keep(block.step(in));
+  block.reset();
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < inputs.size(); ++k) n += selected[k] ? 1 : 0;
+  const std::string label = case_name + " steps=" + std::to_string(n);
+  CALLGRIND_ZERO_STATS;
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    if (selected[k]) {
+      CALLGRIND_TOGGLE_COLLECT;
+      keep(block.step(inputs[k]));
+      CALLGRIND_TOGGLE_COLLECT;
+    } else {
+      keep(block.step(inputs[k]));
+    }
+  }
+  CALLGRIND_DUMP_STATS_AT(label.c_str());
+  std::printf("%s\n", label.c_str());
+}
+
 }  // namespace spool::icount

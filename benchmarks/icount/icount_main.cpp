@@ -426,11 +426,13 @@ void all_cases(const std::string& scalar_name) {
 void engine_cases();  // engine_case.cpp: its own translation unit, so that the engine model's
                       // instantiations do not change what the compiler inlines in the cases here
 void closed_loop_cases();  // closed_loop_case.cpp: the same, for the closed-loop engine experiment
+void boost_controller_cases();  // boost_controller_case.cpp: the composed controller
 
 int main() {
   all_cases<float>("float");
   all_cases<double>("double");
   engine_cases();
   closed_loop_cases();
+  boost_controller_cases();
   return 0;
 }
