@@ -31,7 +31,9 @@ set_target_properties(spool_m4 PROPERTIES SUFFIX .elf)
 target_include_directories(spool_m4 PRIVATE ${SPOOL_ROOT}/include ${SPOOL_ROOT}/benchmarks)
 target_include_directories(spool_m4 SYSTEM PRIVATE ${SPOOL_EIGEN_DIR} ${CMAKE_CURRENT_BINARY_DIR}/boost_only)
 # -Wno-psabi: GCC notes that Eigen's complex kernels pass arguments as GCC 7.1 changed it; one compiler builds it all
-target_compile_options(spool_m4 PRIVATE ${warnings} -Wno-psabi -fstack-usage)
+set(SPOOL_M4_EXTRA_FLAGS "" CACHE STRING "Further compiler flags for the image, e.g. -fno-math-errno (the toolchain's own stay)")
+separate_arguments(spool_m4_extra UNIX_COMMAND "${SPOOL_M4_EXTRA_FLAGS}")
+target_compile_options(spool_m4 PRIVATE ${warnings} -Wno-psabi -fstack-usage ${spool_m4_extra})
 target_link_options(spool_m4 PRIVATE --specs=nano.specs --specs=nosys.specs -nostartfiles
                     -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/spool_m4.map)
 set_target_properties(spool_m4 PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)

@@ -80,13 +80,18 @@ class BoostController {
       slow.outer().reset_correction();
       last_position_ = scalar(1);
     }
-    typename chain_type::input in{};
-    in.outer.outer.request = {s.boost_pressure_request, s.air_flow_request, s.ambient_pressure, s.ambient_temperature};
-    in.outer.outer.boost_pressure = s.boost_pressure;
-    in.outer.outer.wastegate_position = units::Ratio<scalar>::from_value(last_position_);
-    in.outer.outer.turbo_speed = s.turbo_speed;
-    in.outer.inner.measurement = s.turbo_speed;
-    in.outer.inner.operating_point = op;
+    // the slow loops' inputs are filled only when they run; every member is a quantity, which
+    // starts at zero, but the servo's input may be a project's own: value-initialised
+    typename chain_type::input in;
+    in.inner = {};
+    if (chain_.outer().steps_to_next() == 0) {
+      in.outer.outer.request = {s.boost_pressure_request, s.air_flow_request, s.ambient_pressure, s.ambient_temperature};
+      in.outer.outer.boost_pressure = s.boost_pressure;
+      in.outer.outer.wastegate_position = units::Ratio<scalar>::from_value(last_position_);
+      in.outer.outer.turbo_speed = s.turbo_speed;
+      in.outer.inner.measurement = s.turbo_speed;
+      in.outer.inner.operating_point = op;
+    }
     in.inner.raw_position = s.wastegate_raw_position;
     const auto y = chain_.step(in);
     const auto& loops = y.outer;
