@@ -6,7 +6,8 @@
 //                shut, the fall with it open;
 //   saturated    requests out of reach both ways, 1 s each: the compensator at both stops, the
 //                ceiling on omega_ref, the integrators held;
-//   nonfinite    every signal NaN or infinite in turn, one at a time and all at once;
+//   nonfinite    NaN and infinities: the request, boost pressure, turbo speed, air flow,
+//                position reading and ambient pressure one at a time, then every signal at once;
 //   searching    the servo's start-up search (a controller from searching_controller()), the
 //                loops held at the open wastegate, a valve still sweeping at the 8 s timeout.
 #pragma once

@@ -59,7 +59,7 @@ std::uint32_t ticks_between(std::uint32_t before, std::uint32_t after) { return 
 double instructions_per_tick() {
   std::uint32_t n = 2000000;
   const std::uint32_t t0 = systick();
-  asm volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
+  asm volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc", "memory");
   const std::uint32_t t1 = systick();
   return 4000000.0 / static_cast<double>(ticks_between(t0, t1));
 }
@@ -93,8 +93,8 @@ Counts count(const spool::m4::Controller& start, const std::vector<spool::EcuSig
 /// "name every_step=x slow_step=y worst_step=z" in instructions, one decimal.
 void report(const char* name, const Counts& c, double per_tick) {
   auto tenths = [&](double ticks) { return static_cast<unsigned long>(ticks * per_tick * 10.0 + 0.5); };
-  const unsigned long e = tenths(static_cast<double>(c.every) / c.steps), s = tenths(static_cast<double>(c.slow) / c.slow_steps),
-                      w = tenths(c.worst);
+  const unsigned long e = tenths(static_cast<double>(c.every) / c.steps),
+                      s = c.slow_steps > 0 ? tenths(static_cast<double>(c.slow) / c.slow_steps) : 0, w = tenths(c.worst);
   char line[200];
   std::snprintf(line, sizeof line, "m4 boost_controller/float/%s steps=%lu every_step=%lu.%lu slow_step=%lu.%lu worst_step=%lu\n", name,
                 static_cast<unsigned long>(c.steps), e / 10, e % 10, s / 10, s % 10, (w + 5) / 10);
@@ -105,8 +105,9 @@ void report(const char* name, const Counts& c, double per_tick) {
   }
 }
 
-/// The measurement; true when every duty was finite and within [0, 1].
-bool measure() {
+/// The measurement; true when every duty was finite and within [0, 1]. Never inlined into
+/// reset_handler, whose prologue must not touch the FPU before it is enabled.
+[[gnu::noinline]] bool measure() {
   start_systick();
   const double per_tick = instructions_per_tick();
   char line[120];
@@ -140,6 +141,9 @@ extern "C" [[noreturn]] void reset_handler() {
   for (auto f = __init_array_start; f < __init_array_end; ++f) (*f)();
   exit_with(measure());
 }
+
+// newlib's abort() and exit() end here (e.g. a design that fails: Expected::value() aborts)
+extern "C" [[noreturn]] void _exit(int status) { exit_with(status == 0); }
 
 extern "C" [[noreturn]] void fault_handler() {
   print("m4: fault\n");

@@ -13,8 +13,11 @@ has no indirect calls; one would be reported, since its callee's frame could not
 Instructions: spool_m4.elf under qemu-system-arm -M mps2-an386 -icount shift=0, where the
 image converts SysTick ticks to instructions (main.cpp).
 
-With --budget, fails (exit 1) when a figure exceeds its budget by more than 2 %, or when a
-figure and a budget do not pair; --update writes the figures as the new budget.
+With --budget, fails (exit 1) when a figure exceeds its budget by more than 2 % (a worst
+step, known to one SysTick tick, by more than a tick), or when a figure and a budget do not
+pair; --update writes the figures as the new budget. Anything it cannot account for (an
+indirect call or an unknown write to sp on the step's path, a reachable function without a
+size) is an error (exit 2), never a smaller figure.
 """
 import argparse
 import re
@@ -24,9 +27,14 @@ import sys
 
 FUNC = re.compile(r"^([0-9a-f]+) <(.+)>:$")
 INSN = re.compile(r"^\s+([0-9a-f]+):\s+(\S+)\s*(.*)$")
-TARGET = re.compile(r"^[0-9a-f]+ <([^>+]+)>")
+TARGET = re.compile(r"[0-9a-f]+ <([^>+]+)>")
 REGS = re.compile(r"\{([^}]*)\}")
 LIBRARIES = ("libm", "libc", "libg", "libgcc", "libnosys", "libstdc++", "libsupc++")
+
+
+def die(message):
+    print(f"report: {message}", file=sys.stderr)
+    sys.exit(2)
 
 
 def reg_count(text):
@@ -48,32 +56,37 @@ def reg_count(text):
 
 def disassemble(objdump, elf):
     out = subprocess.run([objdump, "-d", "--no-show-raw-insn", elf], capture_output=True, text=True, check=True).stdout
-    funcs, cur = {}, None
+    funcs, cur, cur_name = {}, None, None
     for line in out.splitlines():
         m = FUNC.match(line)
         if m:
-            cur = funcs.setdefault(m.group(2), {"frame": 0, "calls": set(), "indirect": False})
+            cur_name = m.group(2)
+            cur = funcs.setdefault(cur_name, {"frame": 0, "calls": set(), "indirect": False, "unknown_sp": []})
             continue
         m = INSN.match(line)
         if not m or cur is None:
             continue
-        op, args = m.group(2), m.group(3)
+        op, args = m.group(2), m.group(3).split("@", 1)[0].strip()
         base = op.split(".")[0]
-        if base in ("push", "vpush") or (base == "stmdb" and args.startswith("sp!")) or (base == "vstmdb" and args.startswith("sp!")):
+        pre_decrement = re.search(r"\[sp, #-(\d+)\]!", args)
+        if base in ("push", "vpush") or (base in ("stmdb", "vstmdb") and args.startswith("sp!")):
             cur["frame"] += reg_count(args)
-        elif base in ("sub", "subw") and re.match(r"sp, (sp, )?#\d+", args):
-            cur["frame"] += int(args.rsplit("#", 1)[1].split()[0])
-        elif base == "str" and re.search(r"\[sp, #-(\d+)\]!", args):
-            cur["frame"] += int(re.search(r"\[sp, #-(\d+)\]!", args).group(1))
-        elif base in ("bl", "b", "blx"):
-            if base == "blx" and re.match(r"^(r\d+|ip|lr)$", args.strip()):
-                cur["indirect"] = True
+        elif base in ("sub", "subw") and re.match(r"^sp, (sp, )?#\d+$", args):
+            cur["frame"] += int(args.rsplit("#", 1)[1])
+        elif base.startswith("str") and pre_decrement:  # str, strd, ... [sp, #-N]!
+            cur["frame"] += int(pre_decrement.group(1))
+        elif re.match(r"^sp(,|!)", args) and not (base in ("add", "addw", "mov", "cmp", "cmn", "tst", "teq")
+                                                   or re.match(r"^v?(ldm|pop|str)", base)):
+            cur["unknown_sp"].append(f"{op} {args}")  # a write to sp this parser does not size (sub sp, sp, rN ...)
+        if re.match(r"^(b|bl|blx|bx|cbz|cbnz)(eq|ne|cs|hs|cc|lo|mi|pl|vs|vc|hi|ls|ge|lt|gt|le|al)?$", base):
+            if base.startswith(("bx", "blx")) and "<" not in args:
+                if not args.startswith("lr"):
+                    cur["indirect"] = True
                 continue
-            t = TARGET.match(args)
-            if t and (base != "b" or "+" not in args.split("<", 1)[1]):
+            t = TARGET.search(args.split(", ")[-1])
+            # a branch to another function's first instruction is a call (bl) or a tail call
+            if t and "+" not in args.split("<", 1)[1] and t.group(1) != cur_name:
                 cur["calls"].add(t.group(1))
-        elif base == "bx" and not args.strip().startswith("lr"):
-            cur["indirect"] = True
     return funcs
 
 
@@ -94,7 +107,7 @@ def deepest(funcs, entry):
 
     def go(f, stack):
         if f in stack:
-            sys.exit(f"report: recursion through {f}: no stack bound")
+            die(f"recursion through {f}: no stack bound")
         if f in memo:
             return memo[f]
         best = (0, [])
@@ -118,21 +131,28 @@ def symbols(nm, elf):
 
 
 def origins(map_path):
-    """(address, size, file) of every input section placed in the image, from the link map."""
-    spans, pending = [], None
-    row = re.compile(r"^\s*(\S+)?\s+0x([0-9a-f]+)\s+0x([0-9a-f]+)\s+(\S.*)$")
+    """(section, address, size, file) of every input section placed in the image, from the link
+    map's memory map (the memory configuration before it is not read)."""
+    spans, pending, started = [], None, False
+    row = re.compile(r"^ (\.\S+)?\s+0x([0-9a-f]+)\s+0x([0-9a-f]+)\s+(\S.*)$")
     with open(map_path, encoding="utf-8", errors="replace") as f:
         for line in f:
-            if line.startswith("LOAD ") or line.startswith("OUTPUT("):
+            line = line.rstrip("\n")
+            if not started:
+                started = line.startswith("Linker script and memory map")
                 continue
-            m = row.match(line.rstrip("\n"))
+            m = row.match(line)
             if m and (m.group(1) or pending):
-                addr, size = int(m.group(2), 16), int(m.group(3), 16)
-                if size and addr:
-                    spans.append((addr, size, m.group(4).strip()))
+                size = int(m.group(3), 16)
+                if size:
+                    spans.append((m.group(1) or pending, int(m.group(2), 16), size, m.group(4).strip()))
                 pending = None
-            elif re.match(r"^ \.\S+$", line.rstrip("\n")):
+            elif re.match(r"^ \.\S+$", line):
                 pending = line.strip()
+            else:
+                pending = None
+    if not started or not spans:
+        die(f"{map_path} has no memory map")
     return spans
 
 
@@ -173,14 +193,19 @@ def run_qemu(elf):
     sys.stdout.write("".join(l + "\n" for l in lines if l.startswith("m4")))
     if proc.returncode != 0:
         sys.stderr.write(proc.stdout + proc.stderr)
-        sys.exit(f"report: the image failed under qemu (exit {proc.returncode})")
+        die(f"the image failed under qemu (exit {proc.returncode})")
     figures = {}
     for line in lines:
+        m = re.match(r"^m4 instructions_per_tick=([0-9.]+)$", line)
+        if m:
+            figures["per_tick"] = float(m.group(1))
         m = re.match(r"^m4 (\S+) steps=\d+ (.*)$", line)
         if m:
             for kv in m.group(2).split():
                 k, v = kv.split("=")
                 figures[f"instructions/{m.group(1)}/{k}"] = float(v)
+    if "per_tick" not in figures or len(figures) < 2:
+        die("the image under qemu printed no counts")
     return figures
 
 
@@ -199,58 +224,74 @@ def main():
 
     funcs = disassemble(a.objdump, a.elf)
     if a.entry not in funcs:
-        sys.exit(f"report: {a.entry} is not in {a.elf}")
+        die(f"{a.entry} is not in {a.elf}")
     tree = reachable(funcs, a.entry)
-    indirect = sorted(f for f in tree if funcs[f]["indirect"])
+    name = readable(sorted(tree))
+    for f in sorted(tree):
+        if funcs[f]["indirect"]:
+            die(f"{name[f]} makes an indirect call: its callee's frame and size cannot be counted")
+        if funcs[f]["unknown_sp"]:
+            die(f"{name[f]} writes sp in a way this report does not size: {funcs[f]['unknown_sp'][0]}")
     syms, spans = symbols(a.nm, a.elf), origins(a.map)
 
     def origin(addr):
-        for s, n, path in spans:
+        for _, s, n, path in spans:
             if s <= addr < s + n:
                 return path
         return "?"
 
     own = lib = 0
-    per_lib, own_funcs = {}, []
+    per_lib, own_funcs, lib_objects = {}, [], set()
     for f in sorted(tree):
-        if f not in syms:
-            continue
+        if f not in syms or syms[f][1] == 0:
+            die(f"{name[f]} is on the step's path but has no size in the image's symbols")
         addr, size, _ = syms[f]
-        where = library_of(origin(addr & ~1))
+        path = origin(addr & ~1)
+        where = library_of(path)
         if where:
             lib += size
             per_lib[where] = per_lib.get(where, 0) + size
+            lib_objects.add(path)
         else:
             own += size
             own_funcs.append((size, f))
+    entry_object = origin(syms[a.entry][0] & ~1)
+    own_rodata = sum(n for sec, _, n, path in spans if sec.startswith(".rodata") and path == entry_object)
+    lib_rodata = sum(n for sec, _, n, path in spans if sec.startswith(".rodata") and path in lib_objects)
+    own_data = sum(n for sec, _, n, path in spans if sec.startswith(".data") and path == entry_object)
+    image_data = sum(n for sec, _, n, path in spans if sec.startswith(".data"))
     depth, path = deepest(funcs, a.entry)
     obj = syms.get(a.object)
     if obj is None:
-        sys.exit(f"report: no symbol {a.object} in {a.elf}")
+        die(f"no symbol {a.object} in {a.elf}")
     data_kind = {"b": "bss", "B": "bss", "d": "data", "D": "data"}.get(obj[2], obj[2])
 
-    name = readable(sorted(tree))
     print(f"step {a.entry}: {len(tree)} functions reachable")
-    print(f"  .text of spool's own code   {own:6d} bytes")
+    print(f"  .text of spool's own code   {own:6d} bytes, and {own_rodata} bytes of .rodata in its object")
     for size, f in sorted(own_funcs, reverse=True):
         print(f"      {size:6d}  {name[f]}")
-    print(f"  .text of the C library       {lib:6d} bytes ({', '.join(f'{k} {v}' for k, v in sorted(per_lib.items()))})")
-    print(f"  controller object {a.object}: {obj[1]} bytes of .{data_kind}; no other static data on the step's path")
+    print(f"  .text of the C library       {lib:6d} bytes ({', '.join(f'{k} {v}' for k, v in sorted(per_lib.items()))}), "
+          f"and {lib_rodata} bytes of .rodata in those objects")
+    print(f"  controller object {a.object}: {obj[1]} bytes of .{data_kind}; .data of spool's object {own_data} bytes "
+          f"(the whole image's .data, newlib's errno block and the like: {image_data} bytes)")
     print(f"  deepest stack                {depth:6d} bytes: " + " > ".join(f"{name[f]} ({funcs[f]['frame']})" for f in path))
-    if indirect:
-        print(f"  indirect calls (their callees' frames are not counted): {', '.join(name[f] for f in indirect)}")
-    figures = {"text/controller": own, "text/libraries": lib, f"{data_kind}/controller": obj[1], "stack/step": depth}
+    figures = {"text/controller": own, "rodata/controller": own_rodata, "text/libraries": lib,
+               "rodata/libraries": lib_rodata, f"{data_kind}/controller": obj[1], "data/controller": own_data,
+               "stack/step": depth}
+    per_tick = 0.0
     if not a.no_qemu:
         q = run_qemu(a.elf)
         if q is None:
             print("  qemu-system-arm not found: no instruction counts")
         else:
+            per_tick = q.pop("per_tick")
             figures.update(q)
 
     if a.update and a.budget:
         with open(a.budget, "w", encoding="utf-8") as f:
             f.write("# Cortex-M4F budget (arm-none-eabi-g++ 12, -Os): bytes, and instructions per step under qemu.\n")
-            f.write("# Written by `benchmarks/cortex_m4/report.py --update`; the check allows 2 % above each figure.\n")
+            f.write("# Written by `benchmarks/cortex_m4/report.py --update`; the check allows 2 % above each figure, and a\n")
+            f.write("# SysTick tick (40 instructions) more for a worst step.\n")
             for k in sorted(figures):
                 f.write(f"{k}\t{figures[k]:g}\n")
         return 0
@@ -270,8 +311,9 @@ def main():
                 failures.append(f"{k}: measured but has no budget")
             elif k not in figures:
                 failures.append(f"{k}: has a budget but was not measured")
-            elif figures[k] > budget[k] * 1.02:
-                failures.append(f"{k}: {figures[k]:g} exceeds its budget {budget[k]:g} by more than 2 %")
+            elif figures[k] > budget[k] * 1.02 + (per_tick if k.endswith("/worst_step") else 0.0):
+                allowed = "2 % and a tick" if k.endswith("/worst_step") else "2 %"
+                failures.append(f"{k}: {figures[k]:g} exceeds its budget {budget[k]:g} by more than {allowed}")
         for f in failures:
             print(f"cortex-m4 gate: {f}", file=sys.stderr)
         return 1 if failures else 0

@@ -34,8 +34,8 @@ struct StartedController {
 };
 
 /// The same blocks called directly, without Cascade, Every and the signal routing of
-/// BoostController::step: what the composition itself costs. Same outputs, to the bit
-/// (checked before counting).
+/// BoostController::step: what the composition itself costs. The same duty and position
+/// request, to the bit, on every input (checked before counting).
 template <class T>
 struct HandComposed {
   using scalar = T;

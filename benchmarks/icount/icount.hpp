@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -45,10 +46,16 @@ template <class B>
 
 /// As count_steps, but counts only the steps k with `selected[k]` (e.g. the steps of a
 /// multi-rate block that run its slow loops), so that the costliest step of a cycle is
-/// seen apart from the mean. Collection is switched on and off around each selected step.
+/// seen apart from the mean. Collection is switched on and off around each selected step,
+/// so each count includes part of two client requests as well (9 instructions more per step
+/// than count_steps' loop; the same for every case counted this way).
 template <class B>
 [[gnu::noinline]] void count_selected_steps(const std::string& case_name, B& block, const std::vector<typename B::input>& inputs,
                                             const std::vector<bool>& selected) {
+  if (selected.size() != inputs.size()) {
+    std::fprintf(stderr, "icount: %s: %zu selections for %zu inputs\n", case_name.c_str(), selected.size(), inputs.size());
+    std::exit(1);
+  }
   for (const auto& in : inputs) keep(block.step(in));
   block.reset();
   std::size_t n = 0;
