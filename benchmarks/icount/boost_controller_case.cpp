@@ -83,24 +83,15 @@ struct HandComposed {
   }
 };
 
-/// Which steps ran the slow loops when `c` (a copy) is stepped through `inputs`.
-template <class T>
-std::vector<bool> slow_steps(bench::BenchBoostController<T> c, const std::vector<EcuSignals<T>>& inputs) {
-  std::vector<bool> slow;
-  for (const auto& in : inputs) {
-    (void)c.step(in);
-    slow.push_back(c.slow_loops_ran());
-  }
-  return slow;
-}
-
 template <class T>
 void count_class(const std::string& name, const bench::BenchBoostController<T>& start, const std::vector<EcuSignals<T>>& inputs) {
   StartedController<T> block{start, start};
   HandComposed<T> hand(start);
+  std::vector<bool> slow;  // which steps ran the slow loops: the ones slow_step counts
   for (const auto& in : inputs) {
     const auto a = block.step(in);
     const auto b = hand.step(in);
+    slow.push_back(block.c.slow_loops_ran());
     if (std::memcmp(&a.duty, &b.duty, sizeof(T)) != 0 || std::memcmp(&a.wastegate_request, &b.wastegate_request, sizeof(T)) != 0) {
       std::fprintf(stderr, "icount: %s: the hand-composed controller differs from the composed one\n", name.c_str());
       std::exit(1);
@@ -108,7 +99,6 @@ void count_class(const std::string& name, const bench::BenchBoostController<T>& 
   }
   block.reset();
   hand.reset();
-  const auto slow = slow_steps(start, inputs);
   count_steps(name + "/every_step", block, inputs);
   count_selected_steps(name + "/slow_step", block, inputs, slow);
   count_steps(name + "/every_step/hand-composed", hand, inputs);
