@@ -31,6 +31,7 @@ struct KalmanGains {
   Eigen::VectorXcd estimator_poles;  ///< eigenvalues of F - L H
 };
 
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] inline Expected<KalmanGains> dlqe(const Eigen::MatrixXd& F, const Eigen::MatrixXd& Gw,
                                                 const Eigen::MatrixXd& H, const Eigen::MatrixXd& Qn,
                                                 const Eigen::MatrixXd& Rn) {

@@ -25,6 +25,7 @@ struct LqrResult {
   Eigen::VectorXcd closed_loop_poles;///< eigenvalues of A - B K (or F - G K)
 };
 
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] inline Expected<LqrResult> lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                              const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R) {
   auto ric = care(A, B, Q, R);
@@ -34,6 +35,7 @@ struct LqrResult {
   return LqrResult{std::move(K), std::move(ric->X), std::move(poles)};
 }
 
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] inline Expected<LqrResult> dlqr(const Eigen::MatrixXd& F, const Eigen::MatrixXd& G,
                                               const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R) {
   auto ric = dare(F, G, Q, R);
@@ -45,6 +47,7 @@ struct LqrResult {
 }
 
 namespace detail {
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 inline Expected<Eigen::MatrixXd> static_gain_inverse(const Eigen::MatrixXd& M, const Eigen::MatrixXd& B,
                                                      const Eigen::MatrixXd& C, const char* fn) {
   Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
@@ -56,6 +59,7 @@ inline Expected<Eigen::MatrixXd> static_gain_inverse(const Eigen::MatrixXd& M, c
     return make_error(Errc::singular, std::string(fn) + ": the static gain from u to y is not invertible");
   return Eigen::MatrixXd(lu_dc.inverse());
 }
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 inline std::optional<Error> check_gain_sizes(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                              const Eigen::MatrixXd& C, const Eigen::MatrixXd& K, const char* fn) {
   const auto n = A.rows();
@@ -72,6 +76,7 @@ inline std::optional<Error> check_gain_sizes(const Eigen::MatrixXd& A, const Eig
 }  // namespace detail
 
 /// l0 for u = -K x + l0 r in continuous time (4.54): unit static gain from r to y = C x.
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] inline Expected<Eigen::MatrixXd> reference_gain(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                                               const Eigen::MatrixXd& C, const Eigen::MatrixXd& K) {
   if (auto e = detail::check_gain_sizes(A, B, C, K, "reference_gain")) return *e;
@@ -79,6 +84,7 @@ inline std::optional<Error> check_gain_sizes(const Eigen::MatrixXd& A, const Eig
 }
 
 /// l0 for u = -K x + l0 r in discrete time: unit static gain from r to y = H x.
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] inline Expected<Eigen::MatrixXd> dreference_gain(const Eigen::MatrixXd& F, const Eigen::MatrixXd& G,
                                                                const Eigen::MatrixXd& H, const Eigen::MatrixXd& K) {
   if (auto e = detail::check_gain_sizes(F, G, H, K, "dreference_gain")) return *e;

@@ -46,6 +46,7 @@ struct RiccatiOptions {
 
 namespace detail {
 
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 inline std::optional<Error> check_riccati(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
                                           const Eigen::MatrixXd& R, const char* fn, TimeDomain domain) {
   const auto n = A.rows();
@@ -69,6 +70,7 @@ inline std::optional<Error> check_riccati(const Eigen::MatrixXd& A, const Eigen:
   return std::nullopt;
 }
 
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 inline double care_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, const Eigen::MatrixXd& Q,
                             const Eigen::MatrixXd& X) {
   const Eigen::MatrixXd AtX = A.transpose() * X, XA = X * A, XGX = X * G * X;
@@ -77,6 +79,7 @@ inline double care_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, 
 }
 
 /// Solves A^T X + X A = -C for X by the Kronecker form: small systems only (design time).
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 inline Eigen::MatrixXd lyapunov_kronecker(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C) {
   const auto n = A.rows();
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
@@ -93,6 +96,7 @@ inline Eigen::MatrixXd lyapunov_kronecker(const Eigen::MatrixXd& A, const Eigen:
   return symmetrised(X);
 }
 
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 inline double dare_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
                             const Eigen::MatrixXd& R, const Eigen::MatrixXd& X) {
   const Eigen::MatrixXd AtXA = A.transpose() * X * A;
@@ -106,6 +110,7 @@ inline double dare_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, 
 }  // namespace detail
 
 /// The continuous algebraic Riccati equation (4.53) with weights Q (n x n) and R (m x m).
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] inline Expected<RiccatiSolution> care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                                     const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
                                                     const RiccatiOptions& opt = {}) {
@@ -157,6 +162,7 @@ inline double dare_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, 
 }
 
 /// The discrete algebraic Riccati equation with weights Q (n x n) and R (m x m).
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] inline Expected<RiccatiSolution> dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                                     const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
                                                     const RiccatiOptions& opt = {}) {

@@ -68,6 +68,7 @@ struct ZohResult {
   Eigen::MatrixXd F, G;
 };
 
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] inline Expected<ZohResult> zoh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                              units::Time<double> sample_time) {
   const double ts = sample_time.value();
@@ -88,6 +89,7 @@ struct ZohResult {
 }
 
 /// c2d(sys, Ts, 'zoh'): the whole model, with C and D carried over.
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] inline Expected<DiscreteModel> c2d(const ContinuousModel& sys, units::Time<double> sample_time) {
   if (auto e = detail::check_model(sys, "c2d")) return *e;
   auto fg = zoh(sys.A, sys.B, sample_time);
@@ -97,6 +99,7 @@ struct ZohResult {
 
 /// Van Loan's method: the discrete process-noise covariance Qd for x' = A x + w,
 /// E[w(t) w(s)^T] = Qc delta(t - s), sampled at Ts. Qc must be symmetric positive semidefinite.
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] inline Expected<Eigen::MatrixXd> discretise_process_noise(const Eigen::MatrixXd& A,
                                                                        const Eigen::MatrixXd& Qc,
                                                                        units::Time<double> sample_time) {

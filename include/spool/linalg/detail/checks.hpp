@@ -40,12 +40,14 @@ inline MatrixXd symmetrised(const MatrixXd& m) { return (0.5 * (m + m.transpose(
 inline bool is_symmetric(const MatrixXd& m) { return (m - m.transpose()).norm() <= scaled_tolerance(m); }
 
 /// Smallest eigenvalue of the symmetric part of a symmetric matrix.
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 inline double min_eigenvalue(const MatrixXd& m) {
   if (m.size() == 0) return 0.0;
   Eigen::SelfAdjointEigenSolver<MatrixXd> es(symmetrised(m), Eigen::EigenvaluesOnly);
   return es.eigenvalues().minCoeff();
 }
 
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 inline std::optional<Error> check_positive_definite(const MatrixXd& m, const char* fn, const char* name) {
   if (!is_symmetric(m)) return make_error(Errc::not_positive_definite, std::string(fn) + ": " + name + " is not symmetric");
   if (!(min_eigenvalue(m) > scaled_tolerance(m)))
@@ -53,6 +55,7 @@ inline std::optional<Error> check_positive_definite(const MatrixXd& m, const cha
   return std::nullopt;
 }
 
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 inline std::optional<Error> check_positive_semidefinite(const MatrixXd& m, const char* fn, const char* name) {
   if (!is_symmetric(m))
     return make_error(Errc::not_positive_semidefinite, std::string(fn) + ": " + name + " is not symmetric");
@@ -68,6 +71,7 @@ enum class TimeDomain { continuous, discrete };
 /// by B, i.e. rank [A - lambda I, B] = n. Detectability of (A, C) is stabilisability of
 /// (A^T, C^T). The two blocks are scaled by their own norms, so the verdict does not depend
 /// on the units of B (or of a weight passed as B).
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 inline bool pbh_stabilisable(const MatrixXd& A, const MatrixXd& B, TimeDomain domain) {
   const Eigen::Index n = A.rows();
   if (n == 0) return true;
