@@ -20,10 +20,39 @@ find_path(VALGRIND_INCLUDE_DIR valgrind/callgrind.h REQUIRED)
 add_executable(spool_icount icount/icount_main.cpp icount/engine_case.cpp icount/closed_loop_case.cpp
   icount/boost_controller_case.cpp)
 target_link_libraries(spool_icount PRIVATE spool::spool benchmark::benchmark)
-target_include_directories(spool_icount PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} SYSTEM ${VALGRIND_INCLUDE_DIR})
+target_include_directories(spool_icount PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(spool_icount SYSTEM PRIVATE ${VALGRIND_INCLUDE_DIR})
 target_compile_options(spool_icount PRIVATE -O2)
 target_compile_definitions(spool_icount PRIVATE NDEBUG)
 spool_warnings(spool_icount)
+
+# The whole controller step written by hand in C, counted beside the composed C++ controller:
+# C11, at the same -O2.
+enable_language(C)
+add_library(spool_c_reference STATIC c_reference/boost_controller.c)
+set_target_properties(spool_c_reference PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(spool_c_reference PRIVATE -O2)
+target_compile_definitions(spool_c_reference PRIVATE NDEBUG)
+spool_warnings(spool_c_reference)
+find_library(SPOOL_LIBM m REQUIRED)
+target_link_libraries(spool_c_reference PUBLIC ${SPOOL_LIBM})
+target_link_libraries(spool_icount PRIVATE spool_c_reference)
+
+# ---- per-step timing of the same cases: median, 99.99th percentile and maximum ------------
+# Wall-clock figures, for information (docs/performance.md); never a gate.
+add_executable(spool_step_timing icount/icount_main.cpp icount/engine_case.cpp icount/closed_loop_case.cpp
+  icount/boost_controller_case.cpp)
+target_link_libraries(spool_step_timing PRIVATE spool::spool benchmark::benchmark spool_c_reference)
+target_include_directories(spool_step_timing PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(spool_step_timing SYSTEM PRIVATE ${VALGRIND_INCLUDE_DIR})
+target_compile_options(spool_step_timing PRIVATE -O2)
+target_compile_definitions(spool_step_timing PRIVATE NDEBUG SPOOL_STEP_TIMING)
+spool_warnings(spool_step_timing)
+add_custom_target(step_timing
+  COMMAND spool_step_timing --out ${CMAKE_CURRENT_BINARY_DIR}/step_timing.json
+  DEPENDS spool_step_timing
+  USES_TERMINAL
+  COMMENT "Per-step time of every instruction-count case, a million steps each (build/.../step_timing.json)")
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(SPOOL_ICOUNT_BUDGET ${CMAKE_CURRENT_SOURCE_DIR}/icount_budget.tsv)

@@ -9,7 +9,9 @@
 //   nonfinite    NaN and infinities: the request, boost pressure, turbo speed, air flow,
 //                position reading and ambient pressure one at a time, then every signal at once;
 //   searching    the servo's start-up search (a controller from searching_controller()), the
-//                loops held at the open wastegate, a valve still sweeping at the 8 s timeout.
+//                loops held at the open wastegate, a valve still sweeping at the 8 s timeout;
+//   fault        the servo in its fault state after a search that saw no movement (a stuck
+//                position sensor): the fault duty, the loops held at the open wastegate.
 #pragma once
 
 #include <cstddef>
@@ -113,6 +115,42 @@ std::vector<EcuSignals<T>> search_inputs() {
   in.reserve(7000);
   for (long k = 0; k < 7000; ++k)
     in.push_back(boost_signals<T>(180e3, 110e3, 8000, raw_closed + (raw_open - raw_closed) * static_cast<double>(k % 2000) / 2000.0));
+  return in;
+}
+
+/// The start-up search of `running` with its end stops forgotten and the position sensor stuck
+/// at one reading, until it has ended in the fault state (no movement) and the slow loops run
+/// on the next step (a whole number of their periods: the phase a fresh controller has).
+template <class T>
+std::vector<EcuSignals<T>> fault_prefix(const BenchBoostController<T>& running) {
+  auto c = searching_controller(running);
+  std::vector<EcuSignals<T>> in;
+  while ((c.servo().mode() != ServoMode::fault || in.size() % BenchBoostController<T>::slow_divider != 0) && in.size() < 20000) {
+    in.push_back(boost_signals<T>(180e3, 110e3, 8000, 0.5 * (raw_closed + raw_open)));
+    (void)c.step(in.back());
+  }
+  return in;
+}
+
+/// Where fault_prefix() leaves the controller: the servo in its fault state (the safe state:
+/// the fault duty), the loops held at the open wastegate.
+template <class T>
+BenchBoostController<T> faulted_controller(const BenchBoostController<T>& running) {
+  auto c = searching_controller(running);
+  for (const auto& s : fault_prefix(running)) (void)c.step(s);
+  return c;
+}
+
+/// In the fault state: requests and measurements as in the closed loop, the sensor stuck.
+template <class T>
+std::vector<EcuSignals<T>> fault_inputs() {
+  std::mt19937 gen(21);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<EcuSignals<T>> in;
+  in.reserve(20000);
+  for (long k = 0; k < 20000; ++k)
+    in.push_back(boost_signals<T>((k / 2000) % 2 ? 185e3 : 140e3, 110e3 + 300 * noise(gen), 8000 + 50 * noise(gen),
+                                  0.5 * (raw_closed + raw_open)));
   return in;
 }
 

@@ -2,16 +2,21 @@
 // every 1 ms step (`every_step`), and apart from them the steps that also run the boost and
 // speed loops, one in ten (`slow_step`), on the path classes of
 // benchmarks/boost_controller_inputs.hpp. In a translation unit of its own, like the engine's
-// cases.
+// cases. Beside each, the same controller composed by hand from the same blocks
+// (`/hand-composed`) and, in float, written by hand in C (`/c-reference`,
+// benchmarks/c_reference/boost_controller.c): what the composition costs, and what the whole
+// of the C++ costs against the plain C of the same arithmetic.
 #include "icount.hpp"
 
 #include "boost_controller_inputs.hpp"
+#include "c_reference/from_controller.hpp"
 
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace {
@@ -83,8 +88,60 @@ struct HandComposed {
   }
 };
 
+/// The C reference from the state `start` is in: the same coefficients, the same state
+/// reached from its own reset (stops known or searching) through the same `prefix` of inputs.
+struct CReference {
+  using scalar = float;
+  using input = spool_c_signals;
+  using output = spool_c_output;
+  spool_c_controller start{}, c{};
+  CReference(const bench::BenchBoostController<float>& design, const std::vector<EcuSignals<float>>& prefix) {
+    start.p = bench::c_reference_parameters(design);
+    const auto& servo = design.servo();
+    spool_c_reset(&start, servo.mode() == ServoMode::running, servo.raw_closed(), servo.raw_open());
+    for (const auto& s : prefix) {
+      const auto in = bench::c_reference_signals(s);
+      (void)spool_c_step(&start, &in);
+    }
+    c = start;
+  }
+  output step(const input& in) noexcept { return spool_c_step(&c, &in); }
+  void reset() noexcept { c = start; }
+};
+
+template <class A, class B>
+bool same_bits(const A& a, const B& b) {
+  static_assert(sizeof(A) == sizeof(B));
+  return std::memcmp(&a, &b, sizeof(A)) == 0;
+}
+
+/// Every output of the two steps the same to the bit.
 template <class T>
-void count_class(const std::string& name, const bench::BenchBoostController<T>& start, const std::vector<EcuSignals<T>>& inputs) {
+bool same_outputs(const typename bench::BenchBoostController<T>::output& a, const typename bench::BenchBoostController<T>::output& b) {
+  return same_bits(a.duty, b.duty) && same_bits(a.wastegate_request, b.wastegate_request) &&
+         same_bits(a.turbo_speed_reference, b.turbo_speed_reference) &&
+         same_bits(a.turbo_speed_feedforward, b.turbo_speed_feedforward) &&
+         same_bits(a.turbo_speed_correction, b.turbo_speed_correction) && same_bits(a.virtual_speed, b.virtual_speed) &&
+         a.saturation == b.saturation && a.at_ceiling == b.at_ceiling && a.servo_mode == b.servo_mode &&
+         a.servo_status == b.servo_status;
+}
+
+/// The same for the C reference's output.
+inline bool same_as_c(const bench::BenchBoostController<float>::output& a, const spool_c_output& b) {
+  return same_bits(a.duty, b.duty) && same_bits(a.wastegate_request.value(), b.wastegate_request) &&
+         same_bits(a.turbo_speed_reference.value(), b.turbo_speed_reference) &&
+         same_bits(a.turbo_speed_feedforward.value(), b.turbo_speed_feedforward) &&
+         same_bits(a.turbo_speed_correction.value(), b.turbo_speed_correction) &&
+         same_bits(a.virtual_speed.value(), b.virtual_speed) && static_cast<int>(a.saturation) == b.saturation &&
+         a.at_ceiling == b.at_ceiling && static_cast<int>(a.servo_mode) == static_cast<int>(b.servo_mode) &&
+         a.servo_status == b.servo_status;
+}
+
+/// `start` is the state the class starts from; `design`, with `prefix`, is how the C
+/// reference reaches the same state (the design itself unless the class starts elsewhere).
+template <class T>
+void count_class(const std::string& name, const bench::BenchBoostController<T>& start, const std::vector<EcuSignals<T>>& inputs,
+                 const bench::BenchBoostController<T>& design, const std::vector<EcuSignals<T>>& prefix = {}) {
   StartedController<T> block{start, start};
   HandComposed<T> hand(start);
   std::vector<bool> slow;  // which steps ran the slow loops: the ones slow_step counts
@@ -92,7 +149,7 @@ void count_class(const std::string& name, const bench::BenchBoostController<T>& 
     const auto a = block.step(in);
     const auto b = hand.step(in);
     slow.push_back(block.c.slow_loops_ran());
-    if (std::memcmp(&a.duty, &b.duty, sizeof(T)) != 0 || std::memcmp(&a.wastegate_request, &b.wastegate_request, sizeof(T)) != 0) {
+    if (!same_outputs<T>(a, b)) {
       std::fprintf(stderr, "icount: %s: the hand-composed controller differs from the composed one\n", name.c_str());
       std::exit(1);
     }
@@ -103,16 +160,41 @@ void count_class(const std::string& name, const bench::BenchBoostController<T>& 
   count_selected_steps(name + "/slow_step", block, inputs, slow);
   count_steps(name + "/every_step/hand-composed", hand, inputs);
   count_selected_steps(name + "/slow_step/hand-composed", hand, inputs, slow);
+  if constexpr (std::is_same_v<T, float>) {
+    CReference c(design, prefix);
+    std::vector<spool_c_signals> c_inputs;
+    block.reset();
+    for (std::size_t k = 0; k < inputs.size(); ++k) {
+      c_inputs.push_back(bench::c_reference_signals(inputs[k]));
+      const auto a = block.step(inputs[k]);
+      if (!same_as_c(a, c.step(c_inputs.back()))) {
+        std::fprintf(stderr, "icount: %s: the C reference differs from the composed controller at step %zu\n", name.c_str(), k);
+        std::exit(1);
+      }
+    }
+    block.reset();
+    c.reset();
+    count_steps(name + "/every_step/c-reference", c, c_inputs);
+    count_selected_steps(name + "/slow_step/c-reference", c, c_inputs, slow);
+  }
 }
 
 template <class T>
 void boost_controller_cases(const std::string& scalar_name) {
   const std::string base = "boost_controller/" + scalar_name;
   const auto running = bench::make_boost_controller<T>();
-  count_class(base + "/closed_loop", running, bench::closed_loop_inputs<T>(running));
-  count_class(base + "/saturated", running, bench::saturated_inputs<T>());
-  count_class(base + "/nonfinite", running, bench::nonfinite_inputs<T>());
-  count_class(base + "/searching", bench::searching_controller(running), bench::search_inputs<T>());
+  count_class(base + "/closed_loop", running, bench::closed_loop_inputs<T>(running), running);
+  count_class(base + "/saturated", running, bench::saturated_inputs<T>(), running);
+  count_class(base + "/nonfinite", running, bench::nonfinite_inputs<T>(), running);
+  const auto searching = bench::searching_controller(running);
+  count_class(base + "/searching", searching, bench::search_inputs<T>(), searching);
+  // the C reference reaches the fault state through the same steps as the C++ controller did
+  const auto faulted = bench::faulted_controller(running);
+  if (faulted.servo().mode() != ServoMode::fault) {
+    std::fprintf(stderr, "icount: %s: the search with a stuck sensor did not end in the fault state\n", base.c_str());
+    std::exit(1);
+  }
+  count_class(base + "/fault", faulted, bench::fault_inputs<T>(), searching, bench::fault_prefix<T>(running));
 }
 
 }  // namespace

@@ -7,6 +7,10 @@
 // keep the output, branch back: a handful of instructions per step), the same for
 // every case, so figures compare directly. Outside valgrind the client requests do
 // nothing and the program just runs the steps.
+//
+// Built with SPOOL_STEP_TIMING (the spool_step_timing program), the same cases are timed
+// step by step instead (step_timing.hpp). It is a program of its own so that the counted
+// loops here are compiled exactly as they are without it.
 #pragma once
 
 #include <benchmark/benchmark.h>
@@ -17,6 +21,10 @@
 #include <cstdlib>
 #include <string>
 #include <vector>
+
+#if defined(SPOOL_STEP_TIMING)
+#include "step_timing.hpp"
+#endif
 
 namespace spool::icount {
 
@@ -33,6 +41,10 @@ inline void keep(const Output& out) {
 /// reference with its state in memory, as an ECU task sees a block in a static object.
 template <class B>
 [[gnu::noinline]] void count_steps(const std::string& case_name, B& block, const std::vector<typename B::input>& inputs) {
+#if defined(SPOOL_STEP_TIMING)
+  timing::time_steps(case_name, block, inputs, nullptr, [](const auto& out) { keep(out); });
+  return;
+#endif
   for (const auto& in : inputs) keep(block.step(in));
   block.reset();
   const std::string label = case_name + " steps=" + std::to_string(inputs.size());
@@ -56,6 +68,10 @@ template <class B>
     std::fprintf(stderr, "icount: %s: %zu selections for %zu inputs\n", case_name.c_str(), selected.size(), inputs.size());
     std::exit(1);
   }
+#if defined(SPOOL_STEP_TIMING)
+  timing::time_steps(case_name, block, inputs, &selected, [](const auto& out) { keep(out); });
+  return;
+#endif
   for (const auto& in : inputs) keep(block.step(in));
   block.reset();
   std::size_t n = 0;

@@ -1,5 +1,7 @@
 // The instruction-count cases: every run-time block, float and double, per path class.
-// Run through `benchmarks/icount/icount.py run`, which reads the counts.
+// Run through `benchmarks/icount/icount.py run`, which reads the counts. Built with
+// SPOOL_STEP_TIMING, it is spool_step_timing: the same cases timed step by step
+// (icount/step_timing.hpp).
 #include "icount.hpp"
 
 #include "spool/servo/wastegate_servo.hpp"
@@ -428,11 +430,21 @@ void engine_cases();  // engine_case.cpp: its own translation unit, so that the 
 void closed_loop_cases();  // closed_loop_case.cpp: the same, for the closed-loop engine experiment
 void boost_controller_cases();  // boost_controller_case.cpp: the composed controller
 
+#if defined(SPOOL_STEP_TIMING)
+int main(int argc, char** argv) {
+  namespace timing = spool::icount::timing;
+  if (!timing::parse_options(argc, argv)) return 2;
+  timing::print_header();
+#else
 int main() {
+#endif
   all_cases<float>("float");
   all_cases<double>("double");
   engine_cases();
   closed_loop_cases();
   boost_controller_cases();
+#if defined(SPOOL_STEP_TIMING)
+  if (!timing::finish()) return 1;
+#endif
   return 0;
 }

@@ -141,6 +141,8 @@ class BoostLoop {
   [[nodiscard]] const Setpoint& setpoint() const noexcept { return f1_; }
   [[nodiscard]] const Correction& correction() const noexcept { return f_boost_; }
   [[nodiscard]] scalar ceiling() const noexcept { return ceiling_; }
+  /// The speed error beyond which F_boost stands still (+infinity: never).
+  [[nodiscard]] scalar inner_band() const noexcept { return band_; }
 
  private:
   Setpoint f1_{};

@@ -64,6 +64,13 @@ class EmpiricalCompensator {
     return {units::AngularVelocity<T>::from_value(l.a * e_b_ + l.c), units::AngularVelocity<T>::from_value(l.a + l.c)};
   }
 
+  /// What inverse() and speed() use: a = a1 m + a2, c = c1 m + c2 for m within
+  /// [min_air_flow, max_air_flow], b, and exp(-b) (the open end's factor).
+  struct Coefficients {
+    T a1, a2, b, c1, c2, min_air_flow, max_air_flow, exp_minus_b;
+  };
+  [[nodiscard]] Coefficients coefficients() const noexcept { return {a1_, a2_, b_, c1_, c2_, m_min_, m_max_, e_b_}; }
+
  private:
   struct Laws {
     T a, c;

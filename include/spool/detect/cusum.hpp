@@ -77,6 +77,7 @@ class Cusum {
     t_ = T(0);
     alarm_ = false;
   }
+  [[nodiscard]] constexpr const Coefficients& coefficients() const noexcept { return c_; }
 
  private:
   Coefficients c_{T(1), T(0), T(0), CusumResidual::direct, true};

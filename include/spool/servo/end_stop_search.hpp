@@ -117,6 +117,7 @@ class EndStopSearch {
   [[nodiscard]] T open_reading() const noexcept { return open_; }
   [[nodiscard]] T closed_reading() const noexcept { return closed_; }
   [[nodiscard]] long samples() const noexcept { return samples_; }
+  [[nodiscard]] const Coefficients& coefficients() const noexcept { return c_; }
 
  private:
   T fail(EndStopSearchState s) noexcept {

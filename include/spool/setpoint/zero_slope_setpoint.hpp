@@ -69,6 +69,13 @@ class ZeroSlopeSetpoint {
 
   void reset() noexcept { held_.last = T(0); }
 
+  /// What the step uses: (4.16) as N_max,map ((Pi - 1) / (Pi_c,max - 1))^(1/e) with the
+  /// reciprocals taken at construction, the reference temperature, and the speed ceiling.
+  struct Coefficients {
+    T max_map_speed, inv_pressure_ratio_span, inv_exponent, reference_temperature, max_speed;
+  };
+  [[nodiscard]] Coefficients coefficients() const noexcept { return {w_max_, inv_span_, inv_exponent_, t_ref_, held_.max_speed}; }
+
  private:
   T w_max_{0}, inv_span_{1}, inv_exponent_{T(1) / T(2.29)}, t_ref_{298};
   detail::HeldSetpoint<T> held_{};
