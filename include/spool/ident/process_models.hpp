@@ -157,6 +157,7 @@ Expected<Identified<Model>> search_delays(const std::vector<double>& y, int max_
 }  // namespace detail
 
 /// K e^(-sL) / (T s + 1) from input u and output y sampled every Ts, delays 0..max_delay samples.
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] inline Expected<Identified<FirstOrderPlusDelay>> identify_first_order(const std::vector<double>& u,
                                                                                    const std::vector<double>& y,
                                                                                    units::Time<double> sample_time,
@@ -190,6 +191,7 @@ Expected<Identified<Model>> search_delays(const std::vector<double>& y, int max_
 }
 
 /// A step response: y sampled every Ts, the input stepping by `step` at sample `step_index`.
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] inline Expected<Identified<FirstOrderPlusDelay>> identify_step_response(const std::vector<double>& y,
                                                                                      units::Time<double> sample_time,
                                                                                      std::size_t step_index, double step,
@@ -202,6 +204,7 @@ Expected<Identified<Model>> search_delays(const std::vector<double>& y, int max_
 }
 
 /// K / ((1 + T1 s)(1 + T2 s)) (5.3), from input u and output y, delays 0..max_delay samples.
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] inline Expected<Identified<TwoTimeConstants>> identify_two_time_constants(const std::vector<double>& u,
                                                                                        const std::vector<double>& y,
                                                                                        units::Time<double> sample_time,
@@ -256,6 +259,7 @@ Expected<Identified<Model>> search_delays(const std::vector<double>& y, int max_
 }
 
 /// The integrating motor (3.38) from PWM input u (duty minus idle) and position y, e.g. square pulses.
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] inline Expected<Identified<IntegratingMotor>> identify_integrating_motor(const std::vector<double>& u,
                                                                                      const std::vector<double>& y,
                                                                                      units::Time<double> sample_time,
@@ -283,6 +287,7 @@ Expected<Identified<Model>> search_delays(const std::vector<double>& y, int max_
 }
 
 /// Simulates an identified motor on new data (cross-validation) and returns the fit (3.39).
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] inline Expected<double> validate_integrating_motor(const IntegratingMotor& m, const std::vector<double>& u,
                                                                  const std::vector<double>& y, units::Time<double> sample_time) {
   const double ts = sample_time.value();
@@ -300,6 +305,7 @@ struct BoostDynamics {
   Identified<TwoTimeConstants> total;        ///< (5.3): wastegate position -> boost pressure
 };
 
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] inline Expected<BoostDynamics> identify_boost_dynamics(const std::vector<double>& wastegate_position,
                                                                      const std::vector<double>& turbo_speed,
                                                                      const std::vector<double>& boost_pressure,

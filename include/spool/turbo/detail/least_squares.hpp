@@ -44,6 +44,7 @@ struct LmOptions {
 };
 
 /// Minimises sum r(x)^2 from x0. Returns the parameters, or not_converged / not_finite.
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] inline Expected<Eigen::VectorXd> levenberg_marquardt(const Residuals& f, Eigen::VectorXd x0, int n_values,
                                                                    const char* what, const LmOptions& o = {}) {
   if (n_values < x0.size())
@@ -95,6 +96,7 @@ struct PowerLaw {
   double a, b, e;
 };
 
+template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] inline Expected<PowerLaw> fit_power_law(const std::vector<double>& x, const std::vector<double>& y,
                                                       const char* what, bool with_offset = true) {
   const auto n = static_cast<Eigen::Index>(x.size());
