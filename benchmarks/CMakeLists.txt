@@ -27,11 +27,14 @@ target_compile_definitions(spool_icount PRIVATE NDEBUG)
 spool_warnings(spool_icount)
 
 # The whole controller step written by hand in C, counted beside the composed C++ controller:
-# C11, at the same -O2.
+# C11, at the same -O2. Its results are checked against the C++ ones to the bit, so neither
+# may fuse a multiply and an add the other does not: ISO C11 does not (-ffp-contract=off),
+# and the C++ side is built for plain x86-64, which has no FMA to fuse into; a build for a
+# core with FMA must set -ffp-contract=off on both.
 enable_language(C)
 add_library(spool_c_reference STATIC c_reference/boost_controller.c)
 set_target_properties(spool_c_reference PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
-target_compile_options(spool_c_reference PRIVATE -O2)
+target_compile_options(spool_c_reference PRIVATE -O2 -ffp-contract=off)
 target_compile_definitions(spool_c_reference PRIVATE NDEBUG)
 spool_warnings(spool_c_reference)
 find_library(SPOOL_LIBM m REQUIRED)

@@ -1,7 +1,8 @@
 /* The boost controller step by hand, in C (boost_controller.h). Each line does what the
  * library's block does, in the same order, so that the results agree to the bit: min, max
- * and clamp are those of the C++ standard library (clamp(v, lo, hi) = v < lo ? lo : hi < v ?
- * hi : v), which is how a NaN passes or is stopped. */
+ * and clamp give what the C++ standard library's give (std::min(a, b) = b < a ? b : a,
+ * std::max(a, b) = a < b ? b : a, std::clamp(v, lo, hi) = min(max(v, lo), hi), the same as
+ * below for lo <= hi), which is how a NaN passes or is stopped. */
 #include "boost_controller.h"
 
 #include <math.h>
@@ -269,6 +270,8 @@ void spool_c_reset(spool_c_controller* c, bool stops_known, float raw_closed, fl
   s->at_ceiling = false;
   s->mode = SPOOL_C_SEARCHING;
   search_reset(s);
+  for (size_t k = 0; k < SPOOL_C_SEARCH_WINDOW; ++k) s->history[k] = 0.0f;  /* written before read, */
+  s->last = s->search_filter_y = s->filter_y = 0.0f;                          /* but not left undefined */
   s->status = 0;
   s->x1 = s->x2 = s->i = s->y = s->r = 0.0f;
   s->raw_closed = 0.0f;

@@ -8,7 +8,7 @@
  * (Kalman update and prediction (4.49), LQ state feedback (4.52) with its integrator, soft
  * landing, sealing, and the end-stop search at start-up). No units, no templates, no blocks:
  * one struct of parameters, one of state, one function. The instruction-count harness checks
- * that it gives the C++ controller's duty and position request to the bit on every input.
+ * that it gives all ten of the C++ controller's outputs to the bit, on every input it runs.
  *
  * The parameters are the designed controller's coefficients, copied from it
  * (benchmarks/c_reference/from_controller.hpp); nothing is designed here. */

@@ -97,8 +97,9 @@ struct CReference {
   spool_c_controller start{}, c{};
   CReference(const bench::BenchBoostController<float>& design, const std::vector<EcuSignals<float>>& prefix) {
     start.p = bench::c_reference_parameters(design);
-    const auto& servo = design.servo();
-    spool_c_reset(&start, servo.mode() == ServoMode::running, servo.raw_closed(), servo.raw_open());
+    // the stops as make_boost_controller() gave them to the servo: raw_open() would be
+    // raw_closed + 1 / (1 / (open - closed)), which is not always the same float
+    spool_c_reset(&start, design.servo().mode() == ServoMode::running, float(bench::raw_closed), float(bench::raw_open));
     for (const auto& s : prefix) {
       const auto in = bench::c_reference_signals(s);
       (void)spool_c_step(&start, &in);

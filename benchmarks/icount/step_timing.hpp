@@ -12,9 +12,10 @@
 // Each step is run `--repetitions` times (5 by default) from the same state (a copy of the
 // block taken before it) and its time is the lowest of them. A step slow in every repetition
 // is slow because of the path it takes; one slow in a single repetition was interrupted, and
-// on a shared machine some are: 20 to 60 us, a few hundred times a second. The median, the
-// 99.99th percentile and the maximum of those per-step times are reported, per case and per
-// block, and beside them the highest single time seen, interruptions included. Repeating a
+// on a shared machine some are: from 20 us to a few ms, a few hundred times a second. The
+// median, the 99.99th percentile and the maximum of those per-step times are reported per
+// case, and beside them the highest single time seen, interruptions included. Per block, each
+// figure is the largest of its cases' (the hand-written and C references left out). Repeating a
 // step warms its path in the branch predictors and caches: the figures are for a warm path.
 // They are wall-clock figures of whatever machine runs them; the deterministic figures, which
 // CI gates on, are the instruction counts.
@@ -31,6 +32,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 #if defined(__x86_64__)
 #include <x86intrin.h>
@@ -48,11 +50,12 @@ inline Options& options() noexcept {
   return o;
 }
 
-inline bool positive_count(const char* option, const char* text, std::size_t& out) {
+inline bool positive_count(const char* option, const char* text, std::size_t& out, unsigned long long limit) {
   char* end = nullptr;
-  const unsigned long long n = std::strtoull(text, &end, 10);
-  if (end == text || *end != '\0' || n == 0 || text[0] == '-') {
-    std::fprintf(stderr, "spool_step_timing: %s needs a positive whole number, not '%s'\n", option, text);
+  errno = 0;
+  const unsigned long long n = text[0] >= '0' && text[0] <= '9' ? std::strtoull(text, &end, 10) : 0;
+  if (end == nullptr || *end != '\0' || errno != 0 || n == 0 || n > limit) {
+    std::fprintf(stderr, "spool_step_timing: %s needs a whole number from 1 to %llu, not '%s'\n", option, limit, text);
     return false;
   }
   out = static_cast<std::size_t>(n);
@@ -66,9 +69,9 @@ inline bool parse_options(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--min-steps" && i + 1 < argc) {
-      if (!positive_count("--min-steps", argv[++i], o.min_steps)) return false;
+      if (!positive_count("--min-steps", argv[++i], o.min_steps, 100'000'000)) return false;
     } else if (a == "--repetitions" && i + 1 < argc) {
-      if (!positive_count("--repetitions", argv[++i], o.repetitions)) return false;
+      if (!positive_count("--repetitions", argv[++i], o.repetitions, 1000)) return false;
     } else if (a == "--out" && i + 1 < argc) {
       o.json_path = argv[++i];
     } else {
@@ -158,6 +161,24 @@ inline void summarise(const std::string& name, std::vector<std::uint32_t>& t, st
   std::fflush(stdout);
 }
 
+/// `block` back to the state `before`. A block without copy assignment (one holding a lambda,
+/// or a reference to its model) is made again in place from the copy; should that copy throw,
+/// the program ends rather than leave the caller a destroyed block.
+template <class B>
+void restore(B& block, const B& before) {
+  if constexpr (std::is_copy_assignable_v<B>) {
+    block = before;
+  } else {
+    std::destroy_at(&block);
+    try {
+      std::construct_at(&block, before);
+    } catch (...) {
+      std::fputs("spool_step_timing: a block could not be copied\n", stderr);
+      std::abort();
+    }
+  }
+}
+
 /// Times `block.step` on the inputs (or on those with `selected[k]`), pass after pass from
 /// the block's reset state, until at least options().min_steps steps are timed; each step
 /// options().repetitions times from the state before it, keeping the lowest. A pass before
@@ -184,10 +205,7 @@ template <class B, class Keep>
       const B before = block;
       std::uint32_t best = std::numeric_limits<std::uint32_t>::max();
       for (std::size_t r = 0; r < options().repetitions; ++r) {
-        if (r > 0) {  // back to the state before the step (a block with a lambda has no copy assignment)
-          std::destroy_at(&block);
-          std::construct_at(&block, before);
-        }
+        if (r > 0) restore(block, before);
         const std::uint64_t t0 = ticks();
         keep(block.step(inputs[k]));
         const std::uint64_t t1 = ticks();
@@ -223,7 +241,8 @@ inline std::string block_of(const std::string& case_name) {
 inline bool finish() {
   std::map<std::string, Figures> worst;
   for (const auto& r : results()) {
-    if (r.name.find("/hand-") != std::string::npos) continue;  // the references, not the library's blocks
+    if (r.name.find("/hand-") != std::string::npos || r.name.find("/c-reference") != std::string::npos)
+      continue;  // the references, not the library's blocks
     auto [it, fresh] = worst.try_emplace(block_of(r.name), Figures{block_of(r.name), 0, 0.0, 0.0, 0.0, 0.0});
     auto& w = it->second;
     w.steps += r.steps;
@@ -250,6 +269,11 @@ inline bool finish() {
                c.ns_per_tick, c.overhead_ticks, options().min_steps, options().repetitions);
   for (std::size_t i = 0; i < results().size(); ++i) {
     const auto& r = results()[i];
+    if (r.name.find_first_of("\"\\") != std::string::npos) {  // the names are the harness's own: never
+      std::fprintf(stderr, "spool_step_timing: a case name with a quote or backslash: %s\n", r.name.c_str());
+      std::fclose(f);
+      return false;
+    }
     std::fprintf(f,
                  "    {\"name\": \"%s\", \"steps\": %zu, \"median_ns\": %.1f, \"p99.99_ns\": %.1f, \"max_ns\": %.1f, "
                  "\"highest_ns\": %.1f}%s\n",
