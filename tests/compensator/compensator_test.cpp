@@ -116,6 +116,16 @@ TEMPLATE_TEST_CASE("the empirical compensator is (4.35) and its inverse (4.36)",
   CHECK(below.position.value() == T(1));
   CHECK(below.saturation == CompensatorSaturation::open);
   CHECK(below.speed.value() == Approx(a * std::exp(-1.2) + c).epsilon(eps));
+  // the coefficients inverse() and speed() use, as the block reports them
+  const auto k = comp->coefficients();
+  CHECK(k.a1 == Approx(9.0e4).epsilon(eps));
+  CHECK(k.a2 == Approx(1500.0).epsilon(eps));
+  CHECK(k.b == Approx(1.2).epsilon(eps));
+  CHECK(k.c1 == Approx(4.0e4).epsilon(eps));
+  CHECK(k.c2 == Approx(900.0).epsilon(eps));
+  CHECK(k.min_air_flow == Approx(0.03).epsilon(eps));
+  CHECK(k.max_air_flow == Approx(0.2).epsilon(eps));
+  CHECK(k.exp_minus_b == Approx(std::exp(-1.2)).epsilon(eps));
 }
 
 TEST_CASE("the empirical compensator round-trips over the whole travel", "[compensator][empirical]") {

@@ -26,6 +26,9 @@ TEMPLATE_TEST_CASE("(4.57) with a direct residual accumulates, floors at zero an
                    float, double) {
   using T = TestType;
   auto c = design_cusum<T>({.threshold = 3.0, .drift = 0.5}).value();
+  CHECK(c.coefficients().threshold == Approx(3.0));
+  CHECK(c.coefficients().drift == Approx(0.5));
+  CHECK(c.coefficients().residual == CusumResidual::direct);
   // T = max(0, T + r - 0.5): r = 1, 1, -2, 1, 1, 1, 1 gives 0.5, 1, 0, 0.5, 1, 1.5, 2 ... then 3 alarms
   const T r[] = {1, 1, -2, 1, 1, 1, 1, 1, 1};
   const T expected[] = {0.5, 1.0, 0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0};

@@ -101,6 +101,24 @@ TEST_CASE("design_wastegate_servo names bad parameters", "[actuator][servo][desi
   CHECK_THAT(design_wastegate_servo<double>(motor, o).error().message, Catch::Contains("soft-landing speed"));
 }
 
+TEST_CASE("the end-stop search holds its options in samples and its CUSUM the rest test", "[actuator][servo][search]") {
+  EndStopSearchOptions o;  // 1 ms samples, 120 samples at rest to confirm
+  o.timeout = units::seconds(2.5);
+  const auto search = design_end_stop_search<float>(o).value();
+  const auto& k = search.coefficients();
+  CHECK(k.ts == Approx(1e-3));
+  CHECK(k.timeout_samples == 2500);
+  CHECK(k.sweep_pwm == Approx(0.06));
+  CHECK(k.min_movement == Approx(0.02));
+  CHECK(k.min_span == Approx(0.2));
+  const auto& cusum = k.cusum.coefficients();
+  CHECK(cusum.threshold == Approx(120.0));
+  CHECK(cusum.drift == Approx(0.2));
+  CHECK(cusum.signal_threshold == Approx(0.08));
+  CHECK(cusum.residual == CusumResidual::below_threshold);
+  CHECK(cusum.latch);
+}
+
 TEST_CASE("the start-up search finds both end stops within 1 % of travel in under 5 s", "[actuator][servo][search]") {
   for (std::uint32_t seed : {3u, 4u, 5u}) {
     Rig rig({}, motor_params, seed);

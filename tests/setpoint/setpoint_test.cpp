@@ -9,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <numbers>
 
 using namespace spool;
 using namespace spool::units;
@@ -76,6 +77,15 @@ TEMPLATE_TEST_CASE("the zero-slope set point is (4.16) with the inlet temperatur
   CHECK(f1.step({kPa(T(250)), kg_per_s(T(0.3)), kPa(T(100)), kelvin(T(308))}).turbo_speed.value() == out.turbo_speed.value());
   CHECK(to_rpm(f1.step({kPa(T(900)), kg_per_s(T(0.1)), kPa(T(100)), kelvin(T(298))}).turbo_speed) ==
         Approx(230000.0).epsilon(1e-6));
+  // the coefficients the step uses, as the block reports them: N_max and the ceiling in rad/s,
+  // 1 / (Pi_max - 1), 1 / e, T_ref
+  const auto k = f1.coefficients();
+  const double rad_per_rpm = 2.0 * std::numbers::pi / 60.0;
+  CHECK(k.max_map_speed == Approx(200000.0 * rad_per_rpm).epsilon(1e-7));
+  CHECK(k.inv_pressure_ratio_span == Approx(1.0 / 3.0).epsilon(1e-7));
+  CHECK(k.inv_exponent == Approx(1.0 / 2.29).epsilon(1e-7));
+  CHECK(k.reference_temperature == Approx(298.0).epsilon(1e-7));
+  CHECK(k.max_speed == Approx(230000.0 * rad_per_rpm).epsilon(1e-7));
 }
 
 TEST_CASE("the zero-slope exponent is recovered from points on (4.15)", "[setpoint][zero_slope]") {
