@@ -13,21 +13,8 @@ target_link_libraries(spool_benchmarks PRIVATE spool::spool benchmark::benchmark
 target_include_directories(spool_benchmarks PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 spool_warnings(spool_benchmarks)
 
-# ---- instruction counts under callgrind: the gated figures -------------------------
-# Counts are always taken on -O2 code, the benchmark build's optimisation, whatever the
-# preset; the committed budget is for g++ 12 on x86-64.
-find_path(VALGRIND_INCLUDE_DIR valgrind/callgrind.h REQUIRED)
-add_executable(spool_icount icount/icount_main.cpp icount/engine_case.cpp icount/closed_loop_case.cpp
-  icount/boost_controller_case.cpp)
-target_link_libraries(spool_icount PRIVATE spool::spool benchmark::benchmark)
-target_include_directories(spool_icount PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_include_directories(spool_icount SYSTEM PRIVATE ${VALGRIND_INCLUDE_DIR})
-target_compile_options(spool_icount PRIVATE -O2)
-target_compile_definitions(spool_icount PRIVATE NDEBUG)
-spool_warnings(spool_icount)
-
-# The whole controller step written by hand in C, counted beside the composed C++ controller:
-# C11, at the same -O2. Its results are checked against the C++ ones to the bit, so neither
+# ---- the whole controller step written by hand in C, counted beside the composed one ---
+# C11, at the same -O2 as the cases below. Its results are checked against the C++ ones to the bit, so neither
 # may fuse a multiply and an add the other does not: ISO C11 does not (-ffp-contract=off),
 # and the C++ side is built for plain x86-64, which has no FMA to fuse into; a build for a
 # core with FMA must set -ffp-contract=off on both.
@@ -39,18 +26,26 @@ target_compile_definitions(spool_c_reference PRIVATE NDEBUG)
 spool_warnings(spool_c_reference)
 find_library(SPOOL_LIBM m REQUIRED)
 target_link_libraries(spool_c_reference PUBLIC ${SPOOL_LIBM})
-target_link_libraries(spool_icount PRIVATE spool_c_reference)
 
-# ---- per-step timing of the same cases: median, 99.99th percentile and maximum ------------
-# Wall-clock figures, for information (docs/performance.md); never a gate.
-add_executable(spool_step_timing icount/icount_main.cpp icount/engine_case.cpp icount/closed_loop_case.cpp
-  icount/boost_controller_case.cpp)
-target_link_libraries(spool_step_timing PRIVATE spool::spool benchmark::benchmark spool_c_reference)
-target_include_directories(spool_step_timing PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_include_directories(spool_step_timing SYSTEM PRIVATE ${VALGRIND_INCLUDE_DIR})
-target_compile_options(spool_step_timing PRIVATE -O2)
-target_compile_definitions(spool_step_timing PRIVATE NDEBUG SPOOL_STEP_TIMING)
-spool_warnings(spool_step_timing)
+# ---- instruction counts under callgrind: the gated figures -------------------------
+# Counts are always taken on -O2 code, the benchmark build's optimisation, whatever the
+# preset; the committed budget is for g++ 12 on x86-64.
+# The cases' program, built twice: spool_icount, whose step loops callgrind counts, and
+# spool_step_timing (SPOOL_STEP_TIMING), which times the same cases step by step
+# (median, 99.99th percentile and maximum: wall-clock figures for docs/performance.md, never a gate).
+find_path(VALGRIND_INCLUDE_DIR valgrind/callgrind.h REQUIRED)
+function(spool_cases_program target)
+  add_executable(${target} icount/icount_main.cpp icount/engine_case.cpp icount/closed_loop_case.cpp
+    icount/boost_controller_case.cpp)
+  target_link_libraries(${target} PRIVATE spool::spool benchmark::benchmark spool_c_reference)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${target} SYSTEM PRIVATE ${VALGRIND_INCLUDE_DIR})
+  target_compile_options(${target} PRIVATE -O2)
+  target_compile_definitions(${target} PRIVATE NDEBUG ${ARGN})
+  spool_warnings(${target})
+endfunction()
+spool_cases_program(spool_icount)
+spool_cases_program(spool_step_timing SPOOL_STEP_TIMING)
 add_custom_target(step_timing
   COMMAND spool_step_timing --out ${CMAKE_CURRENT_BINARY_DIR}/step_timing.json
   DEPENDS spool_step_timing

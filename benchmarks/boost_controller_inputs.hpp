@@ -11,7 +11,8 @@
 //   searching    the servo's start-up search (a controller from searching_controller()), the
 //                loops held at the open wastegate, a valve still sweeping at the 8 s timeout;
 //   fault        the servo in its fault state after a search that saw no movement (a stuck
-//                position sensor): the fault duty, the loops held at the open wastegate.
+//                position sensor; a controller from fault_start()): the fault duty, the loops
+//                held at the open wastegate.
 #pragma once
 
 #include <cstddef>
@@ -118,27 +119,26 @@ std::vector<EcuSignals<T>> search_inputs() {
   return in;
 }
 
-/// The start-up search of `running` with its end stops forgotten and the position sensor stuck
-/// at one reading, until it has ended in the fault state (no movement) and the slow loops run
-/// on the next step (a whole number of their periods: the phase a fresh controller has).
+/// A controller in the servo's fault state (the safe state: the fault duty, the loops held at
+/// the open wastegate), and how it got there: the steps of the start-up search of `running`
+/// with its end stops forgotten and the position sensor stuck at one reading, until the search
+/// has ended in the fault state (no movement) and the slow loops run on the next step (a whole
+/// number of their periods: the phase a fresh controller has).
 template <class T>
-std::vector<EcuSignals<T>> fault_prefix(const BenchBoostController<T>& running) {
-  auto c = searching_controller(running);
-  std::vector<EcuSignals<T>> in;
-  while ((c.servo().mode() != ServoMode::fault || in.size() % BenchBoostController<T>::slow_divider != 0) && in.size() < 20000) {
-    in.push_back(boost_signals<T>(180e3, 110e3, 8000, 0.5 * (raw_closed + raw_open)));
-    (void)c.step(in.back());
-  }
-  return in;
-}
+struct FaultStart {
+  BenchBoostController<T> controller;
+  std::vector<EcuSignals<T>> prefix;
+};
 
-/// Where fault_prefix() leaves the controller: the servo in its fault state (the safe state:
-/// the fault duty), the loops held at the open wastegate.
 template <class T>
-BenchBoostController<T> faulted_controller(const BenchBoostController<T>& running) {
-  auto c = searching_controller(running);
-  for (const auto& s : fault_prefix(running)) (void)c.step(s);
-  return c;
+FaultStart<T> fault_start(const BenchBoostController<T>& running) {
+  FaultStart<T> f{searching_controller(running), {}};
+  while ((f.controller.servo().mode() != ServoMode::fault || f.prefix.size() % BenchBoostController<T>::slow_divider != 0) &&
+         f.prefix.size() < 20000) {
+    f.prefix.push_back(boost_signals<T>(180e3, 110e3, 8000, 0.5 * (raw_closed + raw_open)));
+    (void)f.controller.step(f.prefix.back());
+  }
+  return f;
 }
 
 /// In the fault state: requests and measurements as in the closed loop, the sensor stuck.

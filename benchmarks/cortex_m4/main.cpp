@@ -126,7 +126,7 @@ void report(const char* name, const Counts& c, double per_tick) {
   run("saturated", running, spool::bench::saturated_inputs<float>());
   run("nonfinite", running, spool::bench::nonfinite_inputs<float>());
   run("searching", spool::bench::searching_controller(running), spool::bench::search_inputs<float>());
-  run("fault", spool::bench::faulted_controller(running), spool::bench::fault_inputs<float>());
+  run("fault", spool::bench::fault_start(running).controller, spool::bench::fault_inputs<float>());
   return bad == 0;
 }
 

@@ -110,32 +110,36 @@ struct CReference {
   void reset() noexcept { c = start; }
 };
 
-template <class A, class B>
-bool same_bits(const A& a, const B& b) {
-  static_assert(sizeof(A) == sizeof(B));
-  return std::memcmp(&a, &b, sizeof(A)) == 0;
+/// A field as bits to compare: a quantity's value, an enumeration's underlying number,
+/// anything else as is.
+template <class X>
+auto bits_of(const X& x) {
+  if constexpr (requires { x.value(); })
+    return x.value();
+  else if constexpr (std::is_enum_v<X>)
+    return static_cast<std::underlying_type_t<X>>(x);
+  else
+    return x;
 }
 
-/// Every output of the two steps the same to the bit.
-template <class T>
-bool same_outputs(const typename bench::BenchBoostController<T>::output& a, const typename bench::BenchBoostController<T>::output& b) {
+template <class A, class B>
+bool same_bits(const A& a, const B& b) {
+  const auto x = bits_of(a);
+  const auto y = bits_of(b);
+  static_assert(sizeof(x) == sizeof(y));
+  return std::memcmp(&x, &y, sizeof(x)) == 0;
+}
+
+/// Every one of the ten outputs of two steps the same to the bit: the composed controller's,
+/// the hand-composed one's or the C reference's.
+template <class A, class B>
+bool same_outputs(const A& a, const B& b) {
   return same_bits(a.duty, b.duty) && same_bits(a.wastegate_request, b.wastegate_request) &&
          same_bits(a.turbo_speed_reference, b.turbo_speed_reference) &&
          same_bits(a.turbo_speed_feedforward, b.turbo_speed_feedforward) &&
          same_bits(a.turbo_speed_correction, b.turbo_speed_correction) && same_bits(a.virtual_speed, b.virtual_speed) &&
-         a.saturation == b.saturation && a.at_ceiling == b.at_ceiling && a.servo_mode == b.servo_mode &&
-         a.servo_status == b.servo_status;
-}
-
-/// The same for the C reference's output.
-inline bool same_as_c(const bench::BenchBoostController<float>::output& a, const spool_c_output& b) {
-  return same_bits(a.duty, b.duty) && same_bits(a.wastegate_request.value(), b.wastegate_request) &&
-         same_bits(a.turbo_speed_reference.value(), b.turbo_speed_reference) &&
-         same_bits(a.turbo_speed_feedforward.value(), b.turbo_speed_feedforward) &&
-         same_bits(a.turbo_speed_correction.value(), b.turbo_speed_correction) &&
-         same_bits(a.virtual_speed.value(), b.virtual_speed) && static_cast<int>(a.saturation) == b.saturation &&
-         a.at_ceiling == b.at_ceiling && static_cast<int>(a.servo_mode) == static_cast<int>(b.servo_mode) &&
-         a.servo_status == b.servo_status;
+         same_bits(a.saturation, b.saturation) && same_bits(a.at_ceiling, b.at_ceiling) &&
+         same_bits(a.servo_mode, b.servo_mode) && same_bits(a.servo_status, b.servo_status);
 }
 
 /// `start` is the state the class starts from; `design`, with `prefix`, is how the C
@@ -146,11 +150,13 @@ void count_class(const std::string& name, const bench::BenchBoostController<T>& 
   StartedController<T> block{start, start};
   HandComposed<T> hand(start);
   std::vector<bool> slow;  // which steps ran the slow loops: the ones slow_step counts
+  std::vector<typename StartedController<T>::output> composed;  // what the C reference must give
   for (const auto& in : inputs) {
     const auto a = block.step(in);
     const auto b = hand.step(in);
     slow.push_back(block.c.slow_loops_ran());
-    if (!same_outputs<T>(a, b)) {
+    composed.push_back(a);
+    if (!same_outputs(a, b)) {
       std::fprintf(stderr, "icount: %s: the hand-composed controller differs from the composed one\n", name.c_str());
       std::exit(1);
     }
@@ -164,16 +170,13 @@ void count_class(const std::string& name, const bench::BenchBoostController<T>& 
   if constexpr (std::is_same_v<T, float>) {
     CReference c(design, prefix);
     std::vector<spool_c_signals> c_inputs;
-    block.reset();
     for (std::size_t k = 0; k < inputs.size(); ++k) {
       c_inputs.push_back(bench::c_reference_signals(inputs[k]));
-      const auto a = block.step(inputs[k]);
-      if (!same_as_c(a, c.step(c_inputs.back()))) {
+      if (!same_outputs(composed[k], c.step(c_inputs.back()))) {
         std::fprintf(stderr, "icount: %s: the C reference differs from the composed controller at step %zu\n", name.c_str(), k);
         std::exit(1);
       }
     }
-    block.reset();
     c.reset();
     count_steps(name + "/every_step/c-reference", c, c_inputs);
     count_selected_steps(name + "/slow_step/c-reference", c, c_inputs, slow);
@@ -190,12 +193,12 @@ void boost_controller_cases(const std::string& scalar_name) {
   const auto searching = bench::searching_controller(running);
   count_class(base + "/searching", searching, bench::search_inputs<T>(), searching);
   // the C reference reaches the fault state through the same steps as the C++ controller did
-  const auto faulted = bench::faulted_controller(running);
-  if (faulted.servo().mode() != ServoMode::fault) {
+  const auto faulted = bench::fault_start(running);
+  if (faulted.controller.servo().mode() != ServoMode::fault) {
     std::fprintf(stderr, "icount: %s: the search with a stuck sensor did not end in the fault state\n", base.c_str());
     std::exit(1);
   }
-  count_class(base + "/fault", faulted, bench::fault_inputs<T>(), searching, bench::fault_prefix<T>(running));
+  count_class(base + "/fault", faulted.controller, bench::fault_inputs<T>(), searching, faulted.prefix);
 }
 
 }  // namespace
