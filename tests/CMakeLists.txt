@@ -40,6 +40,8 @@ add_executable(spool_tests
   plant/sensor_test.cpp
   plant/turbocharged_engine_test.cpp
   detect/cusum_test.cpp
+  safety/monitors_test.cpp
+  safety/supervisor_test.cpp
   spectral/spectrum_test.cpp
   ident/ident_test.cpp
 )

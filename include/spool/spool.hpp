@@ -54,6 +54,12 @@
 #include "spool/compensator/fit_physical_compensator.hpp"
 #include "spool/compensator/physical_compensator.hpp"
 
+#include "spool/safety/actuator_monitor.hpp"
+#include "spool/safety/fault_status.hpp"
+#include "spool/safety/protections.hpp"
+#include "spool/safety/sensor_monitors.hpp"
+#include "spool/safety/supervised_boost_controller.hpp"
+
 #include "spool/detect/cusum.hpp"
 #include "spool/ident/fit_metric.hpp"
 #include "spool/ident/process_models.hpp"

@@ -8,6 +8,7 @@
 #include "spool/setpoint/physical_setpoint.hpp"
 #include "spool/setpoint/zero_slope_setpoint.hpp"
 
+#include "cascade/test_controller.hpp"
 #include "compensator/test_compensators.hpp"
 #include "support/allocation_guard.hpp"
 #include "support/sequences.hpp"
@@ -18,10 +19,10 @@
 #include <type_traits>
 
 using namespace spool;
+using namespace spool::test;
 
 namespace {
 template <class T> using Imc = Pid<T, units::si::pressure, units::si::angular_velocity>;
-template <class T> using ThesisController = BoostController<ZeroSlopeSetpoint<T>, ConditionalIntegrator<T>, EmpiricalCompensator<T>>;
 
 // Swapping a method is a change of one type; each composition is a block and a plain value.
 static_assert(assert_block<ThesisController<float>>());
@@ -32,17 +33,6 @@ static_assert(std::is_trivially_copyable_v<BoostController<PhysicalSetpoint<doub
 // (With PhysicalCompensator it is not: its wastegate orifice keeps a Gas<T>, whose R is a quantity.)
 static_assert(std::is_trivially_copyable_v<BaselineController<float, 4, 5>>);
 static_assert(assert_block<BaselineController<double, 4, 5>>());
-
-constexpr double w_max = 20000.0, pi_max = 3.0, exponent = 2.0, t_ref = 298.0, ceiling = 18000.0;
-
-template <class T>
-ZeroSlopeSetpoint<T> zero_slope() {
-  return design_zero_slope_setpoint<T>({units::rad_per_s(w_max), pi_max, units::kelvin(t_ref), exponent}, units::rad_per_s(ceiling)).value();
-}
-// (4.16), written out: N = N_max ((Pi - 1) / (Pi_max - 1))^(1/e) sqrt(T_01 / T_ref)
-double zero_slope_speed(double p_ref, double p01, double t01) {
-  return w_max * std::pow((p_ref / p01 - 1) / (pi_max - 1), 1 / exponent) * std::sqrt(t01 / t_ref);
-}
 
 template <class T>
 typename BoostLoop<ZeroSlopeSetpoint<T>, ConditionalIntegrator<T>>::input loop_input(double p_ref, double p, double u_wg, double n_t) {
@@ -55,7 +45,6 @@ typename BoostLoop<ZeroSlopeSetpoint<T>, ConditionalIntegrator<T>>::input loop_i
   return in;
 }
 
-const ActuatorMotor motor{16.0, units::ms(20.0), units::ms(2.0)};
 }  // namespace
 
 TEST_CASE("the boost loop adds F_boost to the set point and limits the sum to the overspeed ceiling", "[cascade][boost_loop]") {
@@ -115,32 +104,6 @@ TEST_CASE("an IMC F_boost at the ceiling does not wind up", "[cascade][boost_loo
   CHECK(y.turbo_speed_reference.value() < ceiling);
 }
 
-namespace {
-template <class T>
-ThesisController<T> thesis_controller() {
-  BoostPlantModels m{{-5e4, 0.5, 0.0}, {15.0, 0.1, 0.0}, motor};
-  BoostTuning t;
-  t.speed_ceiling = units::rad_per_s(ceiling);
-  auto comp = design_empirical_compensator<T>(test::empirical_compensator).value();
-  return design_boost_controller<ThesisController<T>>(zero_slope<T>(), comp, m, t).value().controller;
-}
-
-template <class T>
-EcuSignals<T> signals(double p_ref, double p, double n_t, double raw) {
-  EcuSignals<T> s{};
-  s.boost_pressure_request = units::Pressure<T>::from_value(T(p_ref));
-  s.air_flow_request = units::MassFlow<T>::from_value(T(0.08));
-  s.boost_pressure = units::Pressure<T>::from_value(T(p));
-  s.turbo_speed = units::AngularVelocity<T>::from_value(T(n_t));
-  s.air_flow = units::MassFlow<T>::from_value(T(0.08));
-  s.fuel_flow = units::MassFlow<T>::from_value(T(0.08 / 14.7));
-  s.ambient_pressure = units::Pressure<T>::from_value(T(100e3));
-  s.ambient_temperature = units::Temperature<T>::from_value(T(298));
-  s.wastegate_raw_position = T(raw);
-  s.engine_speed = units::AngularVelocity<T>::from_value(T(314.0));
-  return s;
-}
-}  // namespace
 
 TEMPLATE_TEST_CASE("until the servo has found its stops the loops wait at the open wastegate, then run every tenth step",
                    "[cascade][boost_controller]", float, double) {

@@ -28,6 +28,8 @@
 // [0, 1] (each block holds or limits on a non-finite input).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "spool/block.hpp"
@@ -72,41 +74,15 @@ class BoostController {
   BoostController(const boost_loop_type& boost_loop, const speed_loop_type& speed_loop, const Servo& servo) noexcept
       : chain_(slow_loops_type(cascade(boost_loop, speed_loop)), servo) {}
 
-  [[nodiscard]] output step(const input& s) noexcept {
-    const CompensatorInput<scalar> op{s.air_flow, s.fuel_flow, s.ambient_pressure, s.ambient_temperature};
-    auto& slow = chain_.outer().block();
-    if (chain_.inner().mode() != ServoMode::running) {
-      slow.inner().reset(units::Ratio<scalar>::from_value(scalar(1)), op);
-      slow.outer().reset_correction();
-      last_position_ = scalar(1);
-    }
-    // the slow loops' inputs are filled only when they run; every member is a quantity, which
-    // starts at zero, but the servo's input may be a project's own: value-initialised
-    typename chain_type::input in;
-    in.inner = {};
-    if (chain_.outer().steps_to_next() == 0) {
-      in.outer.outer.request = {s.boost_pressure_request, s.air_flow_request, s.ambient_pressure, s.ambient_temperature};
-      in.outer.outer.boost_pressure = s.boost_pressure;
-      in.outer.outer.wastegate_position = units::Ratio<scalar>::from_value(last_position_);
-      in.outer.outer.turbo_speed = s.turbo_speed;
-      in.outer.inner.measurement = s.turbo_speed;
-      in.outer.inner.operating_point = op;
-    }
-    in.inner.raw_position = s.wastegate_raw_position;
-    const auto y = chain_.step(in);
-    const auto& loops = y.outer;
-    last_position_ = loops.inner.position.value();
-    return {y.inner.duty,
-            loops.inner.position,
-            loops.outer.turbo_speed_reference,
-            loops.outer.feedforward,
-            loops.outer.correction,
-            loops.inner.virtual_speed,
-            loops.inner.saturation,
-            loops.outer.at_ceiling,
-            y.inner.mode,
-            y.inner.status};
-  }
+  /// What a supervisor may impose on a step (safety/supervised_boost_controller.hpp).
+  struct authority {
+    bool feedforward_only = false;     ///< omega_ref = f1 alone, F_boost reset: the boost sensor is not trusted
+    bool hold_position = false;        ///< the loops are held at `position`, which the servo follows
+    scalar position = scalar(1);       ///< u_wg while held, 0 closed
+  };
+
+  [[nodiscard]] output step(const input& s) noexcept { return step_with<false>(s, authority{}); }
+  [[nodiscard]] output step(const input& s, const authority& a) noexcept { return step_with<true>(s, a); }
 
   void reset() noexcept {
     chain_.reset();
@@ -118,11 +94,62 @@ class BoostController {
 
   /// Whether the last step ran the slow loops (the boost and speed loops).
   [[nodiscard]] bool slow_loops_ran() const noexcept { return chain_.outer().ran(); }
+  /// Whether the next step runs the slow loops.
+  [[nodiscard]] bool slow_loops_due() const noexcept { return chain_.outer().steps_to_next() == 0; }
   [[nodiscard]] const boost_loop_type& boost_loop() const noexcept { return chain_.outer().block().outer(); }
   [[nodiscard]] const speed_loop_type& speed_loop() const noexcept { return chain_.outer().block().inner(); }
   [[nodiscard]] const Servo& servo() const noexcept { return chain_.inner(); }
+  [[nodiscard]] Servo& servo() noexcept { return chain_.inner(); }
 
  private:
+  // step(s) is compiled without the supervisor's paths (its counts: docs/performance.md)
+  template <bool Supervised>
+  [[nodiscard]] output step_with(const input& s, const authority& a) noexcept {
+    const CompensatorInput<scalar> op{s.air_flow, s.fuel_flow, s.ambient_pressure, s.ambient_temperature};
+    auto& slow = chain_.outer().block();
+    // held by the servo (its search or fault: at the open wastegate) or by the supervisor (at a.position)
+    const bool running = chain_.inner().mode() == ServoMode::running;
+    const bool imposed = Supervised && running && a.hold_position;
+    const scalar held_at = imposed && std::isfinite(a.position) ? std::clamp(a.position, scalar(0), scalar(1)) : scalar(1);
+    // what the supervisor holds is what is reported, in any mode of the servo (open unless running)
+    const bool reported = Supervised && a.hold_position;
+    if (!running || imposed) {
+      slow.inner().reset(units::Ratio<scalar>::from_value(held_at), op);
+      slow.outer().reset_correction();
+      last_position_ = held_at;
+    }
+    // the slow loops' inputs are filled only when they run; every member is a quantity, which
+    // starts at zero, but the servo's input may be a project's own: value-initialised
+    typename chain_type::input in;
+    in.inner = {};
+    if (chain_.outer().steps_to_next() == 0) {
+      in.outer.outer.request = {s.boost_pressure_request, s.air_flow_request, s.ambient_pressure, s.ambient_temperature};
+      in.outer.outer.boost_pressure = s.boost_pressure;
+      in.outer.outer.feedforward_only = Supervised && a.feedforward_only;
+      in.outer.outer.wastegate_position = units::Ratio<scalar>::from_value(last_position_);
+      in.outer.outer.turbo_speed = s.turbo_speed;
+      in.outer.inner.measurement = s.turbo_speed;
+      in.outer.inner.operating_point = op;
+    }
+    in.inner.raw_position = s.wastegate_raw_position;
+    const auto loops = chain_.outer().step(in.outer);
+    // the chain's routing, with the held position in place of the speed loop's
+    const units::Ratio<scalar> position = reported ? units::Ratio<scalar>::from_value(held_at) : loops.inner.position;
+    Servo::reference_of(in.inner) = position;
+    const auto servo = chain_.inner().step(in.inner);
+    last_position_ = position.value();
+    return {servo.duty,
+            position,
+            loops.outer.turbo_speed_reference,
+            loops.outer.feedforward,
+            loops.outer.correction,
+            loops.inner.virtual_speed,
+            loops.inner.saturation,
+            loops.outer.at_ceiling,
+            servo.mode,
+            servo.status};
+  }
+
   chain_type chain_{};
   scalar last_position_{1};
 };

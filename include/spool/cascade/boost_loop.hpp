@@ -13,6 +13,9 @@
 // F_boost is told the correction that was applied (its anti-windup), so that it does not wind
 // up against a limit it cannot pass; the conditional integrator has its own condition.
 //
+// With `feedforward_only` (a boost-pressure sensor that is not trusted) F_boost is held reset
+// and omega_comp is zero: the set point's feed-forward with the speed loop.
+//
 // F_boost integrates only while the inner loop has settled. While the measured turbo speed is
 // further than `inner_band` from the reference it is being given, the boost error is the speed
 // loop's transient and not the static error F_boost is there to remove (section 4.3.2), so
@@ -84,6 +87,7 @@ class BoostLoop {
     units::Pressure<scalar> boost_pressure;     ///< p_ic, measured
     units::Ratio<scalar> wastegate_position;    ///< u_wg last commanded by the speed loop, 0 closed
     units::AngularVelocity<scalar> turbo_speed; ///< N_t, measured
+    bool feedforward_only = false;              ///< F_boost held reset: omega_comp = 0
   };
   struct output {
     units::AngularVelocity<scalar> turbo_speed_reference;  ///< omega_ref, within [0, ceiling]
@@ -110,16 +114,20 @@ class BoostLoop {
     ci.reference = in.request.boost_pressure_request;
     ci.measurement = in.boost_pressure;
     if constexpr (detail::takes_wastegate_position<Correction>) ci.wastegate_position = in.wastegate_position;
-    if constexpr (detail::can_hold<Correction>)
-      comp_ = Correction::command_of(transient ? f_boost_.step_held(ci) : f_boost_.step(ci)).value();
-    else if (!transient)
-      comp_ = Correction::command_of(f_boost_.step(ci)).value();
+    if (in.feedforward_only) {
+      reset_correction();
+    } else {
+      if constexpr (detail::can_hold<Correction>)
+        comp_ = Correction::command_of(transient ? f_boost_.step_held(ci) : f_boost_.step(ci)).value();
+      else if (!transient)
+        comp_ = Correction::command_of(f_boost_.step(ci)).value();
+    }
     const scalar comp = comp_;
     const scalar sum = ff + comp;
     const scalar ref = std::isfinite(sum) ? std::clamp(sum, scalar(0), ceiling_) : std::clamp(ff, scalar(0), ceiling_);
     const scalar applied = ref - ff;
     if constexpr (detail::tracks_applied_output<Correction>)
-      if (applied != comp) f_boost_.track(command_type<Correction>::from_value(applied));
+      if (applied != comp && !in.feedforward_only) f_boost_.track(command_type<Correction>::from_value(applied));
     if (std::isfinite(applied)) comp_ = applied;
     return {units::AngularVelocity<scalar>::from_value(ref), units::AngularVelocity<scalar>::from_value(ff),
             units::AngularVelocity<scalar>::from_value(applied), sum > ceiling_};

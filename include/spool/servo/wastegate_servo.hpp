@@ -98,6 +98,7 @@ struct ServoStatus {
   static constexpr std::uint16_t fault_no_movement = 1u << 8;
   static constexpr std::uint16_t fault_stops_too_close = 1u << 9;
   static constexpr std::uint16_t fault_search_timeout = 1u << 10;
+  static constexpr std::uint16_t fault_tripped = 1u << 11;  ///< by a monitor outside the servo (trip())
 };
 
 template <std::floating_point T>
@@ -253,6 +254,13 @@ class WastegateServo {
     raw_closed_ = raw_closed;
     inv_span_ = T(1) / (raw_open - raw_closed);
     mode_ = ServoMode::running;
+  }
+
+  /// To the fault state from any mode, until reset(): a monitor outside the servo has found the
+  /// actuator or its position sensor faulty (safety/actuator_monitor.hpp).
+  void trip() noexcept {
+    mode_ = ServoMode::fault;
+    status_ = ServoStatus::fault_tripped;
   }
 
   [[nodiscard]] ServoMode mode() const noexcept { return mode_; }

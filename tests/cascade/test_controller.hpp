@@ -1,0 +1,59 @@
+// The composed controller the cascade and safety tests share: the thesis' cascade (zero-slope
+// set point, conditional integrator, empirical compensator) designed from round-number models,
+// and the ECU signals of one operating point.
+#pragma once
+
+#include "spool/cascade/boost_controller.hpp"
+#include "spool/cascade/design_boost_controller.hpp"
+#include "spool/compensator/empirical_compensator.hpp"
+#include "spool/setpoint/zero_slope_setpoint.hpp"
+
+#include "compensator/test_compensators.hpp"
+
+#include <cmath>
+
+namespace spool::test {
+
+template <class T> using ThesisController = BoostController<ZeroSlopeSetpoint<T>, ConditionalIntegrator<T>, EmpiricalCompensator<T>>;
+
+constexpr double w_max = 20000.0, pi_max = 3.0, exponent = 2.0, t_ref = 298.0, ceiling = 18000.0;
+
+template <class T>
+ZeroSlopeSetpoint<T> zero_slope() {
+  return design_zero_slope_setpoint<T>({units::rad_per_s(w_max), pi_max, units::kelvin(t_ref), exponent}, units::rad_per_s(ceiling)).value();
+}
+// (4.16), written out: N = N_max ((Pi - 1) / (Pi_max - 1))^(1/e) sqrt(T_01 / T_ref)
+inline double zero_slope_speed(double p_ref, double p01, double t01) {
+  return w_max * std::pow((p_ref / p01 - 1) / (pi_max - 1), 1 / exponent) * std::sqrt(t01 / t_ref);
+}
+
+const ActuatorMotor motor{16.0, units::ms(20.0), units::ms(2.0)};
+/// (5.2) T_t 0.5 s, (5.1) K_p 15 Pa per rad/s and T_p 0.1 s, the motor above
+inline const BoostPlantModels plant_models{{-5e4, 0.5, 0.0}, {15.0, 0.1, 0.0}, motor};
+
+template <class T>
+ThesisController<T> thesis_controller() {
+  const BoostPlantModels& m = plant_models;
+  BoostTuning t;
+  t.speed_ceiling = units::rad_per_s(ceiling);
+  auto comp = design_empirical_compensator<T>(test::empirical_compensator).value();
+  return design_boost_controller<ThesisController<T>>(zero_slope<T>(), comp, m, t).value().controller;
+}
+
+template <class T>
+EcuSignals<T> signals(double p_ref, double p, double n_t, double raw) {
+  EcuSignals<T> s{};
+  s.boost_pressure_request = units::Pressure<T>::from_value(T(p_ref));
+  s.air_flow_request = units::MassFlow<T>::from_value(T(0.08));
+  s.boost_pressure = units::Pressure<T>::from_value(T(p));
+  s.turbo_speed = units::AngularVelocity<T>::from_value(T(n_t));
+  s.air_flow = units::MassFlow<T>::from_value(T(0.08));
+  s.fuel_flow = units::MassFlow<T>::from_value(T(0.08 / 14.7));
+  s.ambient_pressure = units::Pressure<T>::from_value(T(100e3));
+  s.ambient_temperature = units::Temperature<T>::from_value(T(298));
+  s.wastegate_raw_position = T(raw);
+  s.engine_speed = units::AngularVelocity<T>::from_value(T(314.0));
+  return s;
+}
+
+}  // namespace spool::test
