@@ -14,6 +14,8 @@ spool_example(engine_map)
 spool_example(engine_steps)
 spool_example(engine_closed_loop)
 spool_example(boost_step)
+spool_example(fault_injection)
+spool_example(monte_carlo)
 
 # The examples run on the bundled data as tests: they must finish and print their JSON.
 if(SPOOL_BUILD_TESTS)
@@ -43,6 +45,13 @@ if(SPOOL_BUILD_TESTS)
   # the sweep (seven steps, four controllers each): not in the sanitizer preset, where it takes minutes
   add_test(NAME example.boost_sweep COMMAND boost_step --sweep --out ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(example.boost_sweep PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*boost_sweep.csv" LABELS "example;sweep")
+  # every fault experiment: in the sweep label, which the sanitizer preset leaves out
+  add_test(NAME example.fault_injection COMMAND fault_injection --out ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(example.fault_injection PROPERTIES PASS_REGULAR_EXPRESSION "no turbo overspeed, no overboost beyond the limit"
+                       LABELS "example;sweep")
+  # a few runs of the Monte Carlo study (docs/reliability.md has the 200 of a full run)
+  add_test(NAME example.monte_carlo COMMAND monte_carlo --runs 6 --out ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(example.monte_carlo PROPERTIES PASS_REGULAR_EXPRESSION "no instability" LABELS "example;sweep")
   add_test(NAME example.actuator_pd COMMAND actuator_pd)
   set_tests_properties(example.actuator_pd PROPERTIES PASS_REGULAR_EXPRESSION "settle" LABELS example)
 endif()

@@ -1,0 +1,94 @@
+// Shared by fault_injection and monte_carlo: the operating point of the experiments (boost_step's
+// 3000 rpm, 1.59 g/rev, 170 -> 210 kPa), the cascade designed from models identified on the
+// nominal engine model, and its supervisor with the calibration those programs use.
+#pragma once
+
+#include <spool/safety/supervised_boost_controller.hpp>
+#include <spool/sim/boost_design.hpp>
+#include <spool/sim/fault_injection.hpp>
+
+#include <cstdint>
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <utility>
+
+namespace spool::examples {
+
+using SupervisedThesis = BoostController<PhysicalSetpoint<double>, Pid<double, units::si::pressure, units::si::angular_velocity>,
+                                         EmpiricalCompensator<double>>;
+using Supervised = SupervisedBoostController<SupervisedThesis>;
+
+inline sim::BoostStepOptions experiment_step() {
+  sim::BoostStepOptions o;
+  o.engine_speed_rpm = 3000;
+  o.air_per_rev = 1.59e-3;
+  o.boost_before = 170e3;
+  o.boost_after = 210e3;
+  return o;
+}
+
+/// The supervisor's calibration on the engine model (docs/reliability.md).
+inline SupervisorOptions experiment_supervisor(const plant::MeanValueEngine& engine) {
+  SupervisorOptions so;
+  so.overspeed_limit = units::rad_per_s(0.98 * engine.parameters().turbo_speed_limit);
+  so.overboost_limit = units::kPa(230.0);
+  so.overboost_release = units::kPa(220.0);
+  // f1 (the physical set point, a fit) reads e = 0.02 to 0.08 on the healthy engine at this load
+  // (fault_injection's fault-free plausibility_residual): e_0 in the middle, tolerances beyond its spread
+  so.implausible_offset = 0.05;
+  so.implausible_low = 0.06;
+  so.implausible_high = 0.06;
+  // the engine model's compressor (the basic ellipse, (3.4)-(3.10)) has its highest pressure
+  // ratio at zero flow on every speed line: no surge side to limit against
+  so.surge_limit = false;
+  return so;
+}
+
+/// The status word's bits by name, joined with '+'; "-" for none.
+inline std::string status_names(std::uint32_t s) {
+  static const std::pair<std::uint32_t, const char*> bits[] = {
+      {FaultStatus::turbo_speed_dropout, "speed-dropout"}, {FaultStatus::turbo_speed_stuck, "speed-stuck"},
+      {FaultStatus::turbo_speed_noise, "speed-noise"},     {FaultStatus::turbo_speed_implausible, "speed-implausible"},
+      {FaultStatus::boost_pressure_range, "boost-range"},   {FaultStatus::boost_pressure_implausible, "boost-implausible"},
+      {FaultStatus::wastegate_servo_fault, "servo"},        {FaultStatus::wastegate_outside_stops, "outside-stops"},
+      {FaultStatus::wastegate_no_movement, "no-movement"},  {FaultStatus::wastegate_overload, "overload"},
+      {FaultStatus::overspeed, "overspeed"},                {FaultStatus::overboost, "overboost"},
+      {FaultStatus::surge_limited, "surge-limited"},        {FaultStatus::request_limited, "request-limited"},
+      {FaultStatus::fallback_boost_feedback, "boost-feedback"},
+      {FaultStatus::fallback_feedforward, "feedforward"},   {FaultStatus::safe_state, "safe"}};
+  std::string r;
+  for (const auto& [bit, name] : bits)
+    if (s & bit) r += (r.empty() ? "" : "+") + std::string(name);
+  return r.empty() ? "-" : r;
+}
+
+/// Calibrates on `engine` at the operating point of `o` and designs the supervised cascade;
+/// nullopt (with the reason on stderr) if any step fails.
+inline std::optional<Supervised> design_experiment_controller(const plant::MeanValueEngine& engine, const sim::BoostStepOptions& o,
+                                                             const char* program) {
+  sim::BoostCalibrationOptions co;
+  co.identification_rpm = o.engine_speed_rpm;
+  co.identification_load = o.air_per_rev;
+  co.identification_from = o.boost_before;
+  co.identification_to = 0.5 * (o.boost_before + o.boost_after);
+  auto cal = sim::calibrate_boost_controller(engine, o.plant.actuator, co);
+  if (!cal) {
+    std::fprintf(stderr, "%s: %s\n", program, cal.error().message.c_str());
+    return std::nullopt;
+  }
+  auto cascade = sim::make_cascade<SupervisedThesis>(*cal, BoostTuning{});
+  if (!cascade) {
+    std::fprintf(stderr, "%s: %s\n", program, cascade.error().message.c_str());
+    return std::nullopt;
+  }
+  auto supervised = design_supervised_boost_controller<Supervised>(cascade->controller, cal->map, cal->models(),
+                                                                   experiment_supervisor(engine));
+  if (!supervised) {
+    std::fprintf(stderr, "%s: %s\n", program, supervised.error().message.c_str());
+    return std::nullopt;
+  }
+  return *supervised;
+}
+
+}  // namespace spool::examples
