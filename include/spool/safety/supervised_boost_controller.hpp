@@ -168,14 +168,15 @@ class SupervisedBoostController {
       const CompensatorInput<T> op{s.air_flow, s.fuel_flow, s.ambient_pressure, s.ambient_temperature};
       const auto& f_turb = controller_.speed_loop().compensator();
       const SetpointInput<T> request{limited.boost_pressure_request, s.air_flow_request, s.ambient_pressure, s.ambient_temperature};
-      if (!fallback_running_) {  // bumpless: f1 + trim = f_turb(the position the cascade commanded last)
-        const T ff = c_.fallback_setpoint.step(request).turbo_speed.value();
+      const bool entering = !fallback_running_, slow = controller_.slow_loops_due();
+      // f1 once per step it is needed: on entry and when the slow loops run
+      const T ff = entering || slow ? c_.fallback_setpoint.step(request).turbo_speed.value() : T(0);
+      if (entering) {  // bumpless: f1 + trim = f_turb(the position the cascade commanded last)
         c_.fallback.reset(units::AngularVelocity<T>::from_value(f_turb.speed(units::Ratio<T>::from_value(last_position_), op).value() - ff));
         fallback_position_ = last_position_;
         fallback_running_ = true;
       }
-      if (controller_.slow_loops_due()) {
-        const T ff = c_.fallback_setpoint.step(request).turbo_speed.value();
+      if (slow) {
         const T trim = c_.fallback.step({limited.boost_pressure_request, limited.boost_pressure}).u.value();
         // without a turbo speed the overspeed protection is blind: the speed asked of f_turb^-1
         // is kept under the cascade's ceiling instead (the compensator's model of the speed)
