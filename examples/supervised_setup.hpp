@@ -59,7 +59,10 @@ inline std::string status_names(std::uint32_t s) {
       {FaultStatus::fallback_feedforward, "feedforward"},   {FaultStatus::safe_state, "safe"}};
   std::string r;
   for (const auto& [bit, name] : bits)
-    if (s & bit) r += (r.empty() ? "" : "+") + std::string(name);
+    if (s & bit) {
+      if (!r.empty()) r.push_back('+');
+      r.append(name);
+    }
   return r.empty() ? "-" : r;
 }
 
