@@ -36,7 +36,7 @@ target_link_libraries(spool_c_reference PUBLIC ${SPOOL_LIBM})
 find_path(VALGRIND_INCLUDE_DIR valgrind/callgrind.h REQUIRED)
 function(spool_cases_program target)
   add_executable(${target} icount/icount_main.cpp icount/engine_case.cpp icount/closed_loop_case.cpp
-    icount/boost_controller_case.cpp)
+    icount/boost_controller_case.cpp icount/supervised_case.cpp)
   target_link_libraries(${target} PRIVATE spool::spool benchmark::benchmark spool_c_reference)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_include_directories(${target} SYSTEM PRIVATE ${VALGRIND_INCLUDE_DIR})

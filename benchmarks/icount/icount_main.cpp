@@ -429,6 +429,7 @@ void engine_cases();  // engine_case.cpp: its own translation unit, so that the 
                       // instantiations do not change what the compiler inlines in the cases here
 void closed_loop_cases();  // closed_loop_case.cpp: the same, for the closed-loop engine experiment
 void boost_controller_cases();  // boost_controller_case.cpp: the composed controller
+void supervised_cases();  // supervised_case.cpp: the composed controller with its supervisor
 
 #if defined(SPOOL_STEP_TIMING)
 int main(int argc, char** argv) {
@@ -443,6 +444,7 @@ int main() {
   engine_cases();
   closed_loop_cases();
   boost_controller_cases();
+  supervised_cases();
 #if defined(SPOOL_STEP_TIMING)
   if (!timing::finish()) return 1;
 #endif
