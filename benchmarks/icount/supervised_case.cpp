@@ -1,13 +1,15 @@
 // Instruction counts of the supervised controller (spool/safety/supervised_boost_controller.hpp)
 // around the composed controller of benchmarks/boost_controller_setup.hpp: every 1 ms step
-// (`every_step`) and the steps that also run the loops (`slow_step`), on three path classes:
-//   healthy        the closed loop of boost_controller_inputs.hpp with every monitor and
-//                  protection evaluated and none raised (checked): what supervision costs over
-//                  the same steps of boost_controller/<scalar>/closed_loop;
-//   boost_feedback the same closed loop with the turbo speed reading dropping to zero after
-//                  2 s: the dropout (and the stuck reading) detected, the fallback PI on boost pressure through
-//                  f_turb^-1 (checked to be running for most of the steps);
-//   nonfinite      the NaN and infinite inputs of boost_controller_inputs.hpp.
+// (`every_step`) and the steps that also run the loops (`slow_step`), on three path classes,
+// each from the state the servo's start-up search on the small plant ends in (servo running):
+//   healthy        the requests of boost_controller/<scalar>/closed_loop against the small
+//                  plant, the supervisor in the loop, the servo running and no status bit
+//                  raised on any step (checked);
+//   boost_feedback the same with the turbo speed reading zero from the first step: the dropout
+//                  (and the stuck reading) detected, then the fallback PI on boost pressure
+//                  through f_turb^-1 (checked to run on at least 99 % of the steps);
+//   nonfinite      the NaN and infinite inputs of boost_controller_inputs.hpp, the servo
+//                  running at the start.
 // In a translation unit of its own, like the other cases.
 #include "icount.hpp"
 
@@ -17,6 +19,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -43,14 +46,23 @@ CompressorMap bench_map() {
   return m;
 }
 
+/// The supervised controller with its servo running, and the small plant where the start-up
+/// search left it: the designed controller starts searching (its servo forgets the stops on
+/// reset), so it is stepped against the plant at the first request until the servo runs.
 template <class T>
-BenchSupervised<T> make_supervised() {
+struct SupervisedStart {
+  BenchSupervised<T> controller;
+  bench::SmallPlant plant;
+};
+
+template <class T>
+SupervisedStart<T> make_supervised() {
   SupervisorOptions o;
   o.overspeed_limit = units::rad_per_s(22500.0);
   o.overboost_limit = units::kPa(260.0);
   o.overboost_release = units::kPa(200.0);
   // the small plant's speed-to-boost relation is not the bench f1's: a plausibility window
-  // wide enough for it, the monitor evaluated on every step all the same
+  // wide enough for it (the monitor still runs wherever its pressure ratio and flow hold)
   o.implausible_low = o.implausible_high = 0.5;
   auto s = design_supervised_boost_controller<BenchSupervised<T>>(bench::make_boost_controller<T>(), bench_map(),
                                                                   {{-5e4, 0.5, 0.0}, {15.0, 0.1, 0.0}, {16.0, units::ms(20.0), units::ms(2.0)}},
@@ -59,23 +71,33 @@ BenchSupervised<T> make_supervised() {
     std::fprintf(stderr, "icount: supervised: %s\n", s.error().message.c_str());
     std::exit(1);
   }
-  return *s;
+  SupervisedStart<T> start{*s, {}};
+  for (long k = 0; k < 10000 && start.controller.servo().mode() != ServoMode::running; ++k) {
+    const auto y = start.controller.step(bench::boost_signals<T>(bench::closed_loop_request(0), start.plant.p, start.plant.w,
+                                                                 start.plant.raw_position()));
+    start.plant.advance(static_cast<double>(y.duty));
+  }
+  if (start.controller.servo().mode() != ServoMode::running) {
+    std::fprintf(stderr, "icount: supervised: the servo's start-up search did not end running\n");
+    std::exit(1);
+  }
+  return start;
 }
 
-/// The closed loop of bench::closed_loop_inputs() around the supervised controller (a copy);
-/// from `dropout_from` on, the turbo speed reads 0.
+/// The closed loop of bench::closed_loop_inputs() around the supervised controller (a copy of
+/// `start`); from step `dropout_from` on, the turbo speed reads 0.
 template <class T>
-std::vector<EcuSignals<T>> supervised_loop_inputs(BenchSupervised<T> c, long dropout_from) {
+std::vector<EcuSignals<T>> supervised_loop_inputs(SupervisedStart<T> start, long dropout_from) {
   std::mt19937 gen(17);
   std::normal_distribution<double> noise(0.0, 1.0);
-  bench::SmallPlant plant;
+  auto& plant = start.plant;
   std::vector<EcuSignals<T>> in;
   in.reserve(12000);
   for (long k = 0; k < 12000; ++k) {
     const double speed = k >= dropout_from ? 0.0 : plant.w + 50 * noise(gen);
     in.push_back(bench::boost_signals<T>(bench::closed_loop_request(k), plant.p + 300 * noise(gen), speed,
                                          plant.raw_position() + 0.0005 * noise(gen)));
-    plant.advance(static_cast<double>(c.step(in.back()).duty));
+    plant.advance(static_cast<double>(start.controller.step(in.back()).duty));
   }
   return in;
 }
@@ -91,17 +113,19 @@ struct StartedSupervised {
   void reset() noexcept { c = start; }
 };
 
-/// Counts one class; `bits_allowed` are the status bits the class may raise, and at least
-/// `fallback_share` of its steps must run the boost-feedback fallback.
+/// Counts one class; `bits_allowed` are the status bits the class may raise, at least
+/// `fallback_share` of its steps must run the boost-feedback fallback, and with `running` the
+/// servo must run on every step.
 template <class T>
 void count_class(const std::string& name, const BenchSupervised<T>& start, const std::vector<EcuSignals<T>>& inputs,
-                 std::uint32_t bits_allowed, double fallback_share = 0.0) {
+                 std::uint32_t bits_allowed, double fallback_share, bool running) {
   StartedSupervised<T> block{start, start};
   std::vector<bool> slow;
   std::uint32_t seen = 0;
-  std::size_t fallback = 0;
+  std::size_t fallback = 0, not_running = 0;
   for (const auto& in : inputs) {
     const auto y = block.step(in);
+    not_running += y.servo_mode != ServoMode::running;
     slow.push_back(block.c.controller().slow_loops_ran());
     seen |= y.status;
     fallback += (y.status & FaultStatus::fallback_boost_feedback) != 0;
@@ -114,6 +138,10 @@ void count_class(const std::string& name, const BenchSupervised<T>& start, const
     std::fprintf(stderr, "icount: %s: the boost-feedback fallback ran on %zu of %zu steps\n", name.c_str(), fallback, inputs.size());
     std::exit(1);
   }
+  if (running && not_running > 0) {
+    std::fprintf(stderr, "icount: %s: the servo was not running on %zu steps\n", name.c_str(), not_running);
+    std::exit(1);
+  }
   block.reset();
   count_steps(name + "/every_step", block, inputs);
   count_selected_steps(name + "/slow_step", block, inputs, slow);
@@ -123,12 +151,14 @@ template <class T>
 void supervised_cases(const std::string& scalar_name) {
   const std::string base = "supervised/" + scalar_name;
   const auto s = make_supervised<T>();
-  count_class(base + "/healthy", s, supervised_loop_inputs<T>(s, 1L << 40), 0u);
-  // a reading stuck at zero while the boost moves is also the stuck check's
-  count_class(base + "/boost_feedback", s, supervised_loop_inputs<T>(s, 2000),
-              FaultStatus::turbo_speed_dropout | FaultStatus::turbo_speed_stuck | FaultStatus::fallback_boost_feedback, 0.8);
-  // NaN and infinities: any fault and fallback may run, the outputs are checked by the tests
-  count_class(base + "/nonfinite", s, bench::nonfinite_inputs<T>(), ~0u);
+  count_class(base + "/healthy", s.controller, supervised_loop_inputs<T>(s, std::numeric_limits<long>::max()), 0u, 0.0, true);
+  // the reading at zero from the first step: the fallback from the dropout's debounce on; a
+  // reading stuck at zero while the boost moves is also the stuck check's
+  count_class(base + "/boost_feedback", s.controller, supervised_loop_inputs<T>(s, 0),
+              FaultStatus::turbo_speed_dropout | FaultStatus::turbo_speed_stuck | FaultStatus::fallback_boost_feedback, 0.99, true);
+  // NaN and infinities, the servo running at the start: any fault, fallback and safe state may
+  // follow (the outputs are checked by the tests)
+  count_class(base + "/nonfinite", s.controller, bench::nonfinite_inputs<T>(), ~0u, 0.0, false);
 }
 
 }  // namespace
