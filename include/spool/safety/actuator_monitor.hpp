@@ -27,6 +27,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "spool/safety/debounce.hpp"
 #include "spool/safety/fault_status.hpp"
 #include "spool/units.hpp"
 
@@ -63,19 +64,19 @@ class ActuatorMonitor {
     const T span = in.raw_open - in.raw_closed;
     const T y = (in.raw_position - in.raw_closed) / span;
     const bool inside = y >= -c_.margin && y <= T(1) + c_.margin;  // NaN: outside
-    outside_count_ = inside ? 0 : std::min(outside_count_ + 1, c_.outside_samples);
+    const bool outside = detail::debounce(outside_count_, !inside, c_.outside_samples);
 
     const T push = std::isfinite(in.duty) ? std::abs(in.duty - c_.idle) : T(1) / c_.inv_drive_range;
     const bool behind = !(std::abs(in.set_point.value() - y) <= c_.tracking_band);
-    stall_count_ = behind && push > c_.push_duty ? std::min(stall_count_ + 1, c_.no_movement_samples) : 0;
+    const bool stalled = detail::debounce(stall_count_, behind && push > c_.push_duty, c_.no_movement_samples);
 
     const T i = std::isfinite(in.current) ? in.current : c_.stall_current * std::min(push * c_.inv_drive_range, T(1));
     const T heat = heat_ + (i * i - c_.continuous_current_squared) * c_.sample_time;
     heat_ = std::isfinite(heat) ? std::clamp(heat, T(0), c_.heat_budget) : c_.heat_budget;  // a current off the scale: spent
 
     std::uint32_t f = 0;
-    if (outside_count_ >= c_.outside_samples) f |= FaultStatus::wastegate_outside_stops;
-    if (stall_count_ >= c_.no_movement_samples) f |= FaultStatus::wastegate_no_movement;
+    if (outside) f |= FaultStatus::wastegate_outside_stops;
+    if (stalled) f |= FaultStatus::wastegate_no_movement;
     if (heat_ >= c_.heat_budget) f |= FaultStatus::wastegate_overload;
     return {f, heat_};
   }

@@ -33,6 +33,7 @@
 #include "spool/expected.hpp"
 #include "spool/maps/map_data.hpp"
 #include "spool/maps/table.hpp"
+#include "spool/safety/debounce.hpp"
 #include "spool/safety/fault_status.hpp"
 #include "spool/units.hpp"
 
@@ -58,8 +59,7 @@ class OverspeedProtection {
 
   [[nodiscard]] output step(const input& in) noexcept {
     const T n = in.turbo_speed.value();
-    count_ = n > c_.limit ? std::min(count_ + 1, c_.samples) : 0;
-    if (count_ >= c_.samples) active_ = true;
+    if (detail::debounce(count_, n > c_.limit, c_.samples)) active_ = true;
     else if (n < c_.release) active_ = false;
     return {active_};
   }
@@ -95,8 +95,7 @@ class OverboostProtection {
   explicit OverboostProtection(const Coefficients& c) noexcept : c_(c) {}
 
   [[nodiscard]] output step(const input& in) noexcept {
-    count_ = in.boost_pressure.value() > c_.limit ? std::min(count_ + 1, c_.samples) : 0;
-    if (count_ >= c_.samples) latched_ = true;
+    if (detail::debounce(count_, in.boost_pressure.value() > c_.limit, c_.samples)) latched_ = true;
     else if (in.boost_pressure_request.value() <= c_.release) latched_ = false;
     return {latched_};
   }

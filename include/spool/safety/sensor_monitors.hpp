@@ -50,6 +50,7 @@
 #include "spool/block.hpp"
 #include "spool/detect/cusum.hpp"
 #include "spool/expected.hpp"
+#include "spool/safety/debounce.hpp"
 #include "spool/safety/fault_status.hpp"
 #include "spool/setpoint/setpoint_ports.hpp"
 #include "spool/units.hpp"
@@ -84,7 +85,7 @@ class TurboSpeedMonitor {
   [[nodiscard]] output step(const input& in) noexcept {
     const T n = in.turbo_speed.value(), p = in.boost_pressure.value();
     const bool finite = std::isfinite(n);
-    dropout_count_ = finite && n >= c_.dropout_speed ? 0 : std::min(dropout_count_ + 1, c_.dropout_samples);
+    const bool dropout = detail::debounce(dropout_count_, !(finite && n >= c_.dropout_speed), c_.dropout_samples);
     if (finite) {
       if (!(std::abs(n - held_) <= c_.stuck_band)) {
         held_ = n;
@@ -92,16 +93,16 @@ class TurboSpeedMonitor {
         stuck_count_ = 0;
         stuck_ = false;
       } else {
-        stuck_count_ = std::min(stuck_count_ + 1, c_.stuck_samples);
+        const bool held = detail::debounce(stuck_count_, true, c_.stuck_samples);
         if (!std::isfinite(held_pressure_)) held_pressure_ = p;
-        if (stuck_count_ >= c_.stuck_samples && std::abs(p - held_pressure_) > c_.stuck_pressure_change) stuck_ = true;
+        if (held && std::abs(p - held_pressure_) > c_.stuck_pressure_change) stuck_ = true;
       }
     }
     const bool jump = finite && std::isfinite(last_) && std::abs(n - last_) > c_.burst_jump;
     const bool burst = c_.burst.step({jump ? T(1) : T(0)}).alarm;
     if (finite) last_ = n;
     std::uint32_t f = 0;
-    if (dropout_count_ >= c_.dropout_samples) f |= FaultStatus::turbo_speed_dropout;
+    if (dropout) f |= FaultStatus::turbo_speed_dropout;
     if (stuck_) f |= FaultStatus::turbo_speed_stuck;
     if (burst) f |= FaultStatus::turbo_speed_noise;
     return {f, !finite || !(n >= c_.dropout_speed) || jump};
@@ -146,8 +147,8 @@ class BoostPressureMonitor {
   [[nodiscard]] output step(const input& in) noexcept {
     const T p = in.boost_pressure.value();
     const bool in_range = p >= c_.min && p <= c_.max;  // NaN: out of range
-    count_ = in_range ? 0 : std::min(count_ + 1, c_.samples);
-    return {count_ >= c_.samples ? FaultStatus::boost_pressure_range : 0u, !in_range, p > c_.max};
+    const bool fault = detail::debounce(count_, !in_range, c_.samples);
+    return {fault ? FaultStatus::boost_pressure_range : 0u, !in_range, p > c_.max};
   }
   void reset() noexcept { count_ = 0; }
   [[nodiscard]] const Coefficients& coefficients() const noexcept { return c_; }

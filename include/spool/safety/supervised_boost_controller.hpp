@@ -59,6 +59,7 @@
 #include "spool/ident/process_models.hpp"
 #include "spool/maps/map_data.hpp"
 #include "spool/safety/actuator_monitor.hpp"
+#include "spool/safety/debounce.hpp"
 #include "spool/safety/fault_status.hpp"
 #include "spool/safety/protections.hpp"
 #include "spool/safety/sensor_monitors.hpp"
@@ -135,9 +136,8 @@ class SupervisedBoostController {
     }
     f |= actuator_;
 
-    speed_healthy_ = f & FaultStatus::turbo_speed_faults ? 0 : std::min(speed_healthy_ + 1, c_.recovery_samples);
-    boost_healthy_ = f & FaultStatus::boost_pressure_faults ? 0 : std::min(boost_healthy_ + 1, c_.recovery_samples);
-    const bool speed_used = speed_healthy_ >= c_.recovery_samples, boost_used = boost_healthy_ >= c_.recovery_samples;
+    const bool speed_used = detail::debounce(speed_healthy_, !(f & FaultStatus::turbo_speed_faults), c_.recovery_samples);
+    const bool boost_used = detail::debounce(boost_healthy_, !(f & FaultStatus::boost_pressure_faults), c_.recovery_samples);
     // a sensor out of use neither trips nor releases its protection: a latched one stays
     // (overspeed until the sensor is back, overboost until the request falls)
     const auto over_speed = c_.overspeed.step({units::AngularVelocity<T>::from_value(speed_used ? limited.turbo_speed.value() : no_reading)});
