@@ -42,18 +42,19 @@ EcuSignals<T> boost_signals(double request, double boost, double speed, double r
   return s;
 }
 
-/// What the small plant gives `c` (a copy) over 12 s; replayed from the same start, the
-/// controller takes the same paths again.
-template <class T>
-std::vector<EcuSignals<T>> closed_loop_inputs(BenchBoostController<T> c) {
+/// What the small plant, from `plant`, gives `c` (a copy: the composed controller or one that
+/// wraps it) over 12 s; replayed from the same start, the controller takes the same paths
+/// again. From step `speed_lost_from` on, the turbo speed reads 0.
+template <class T, class Controller = BenchBoostController<T>>
+std::vector<EcuSignals<T>> closed_loop_inputs(Controller c, SmallPlant plant = {},
+                                              long speed_lost_from = std::numeric_limits<long>::max()) {
   std::mt19937 gen(17);
   std::normal_distribution<double> noise(0.0, 1.0);
-  SmallPlant plant;
   std::vector<EcuSignals<T>> in;
   in.reserve(12000);
   for (long k = 0; k < 12000; ++k) {
-    in.push_back(boost_signals<T>(closed_loop_request(k), plant.p + 300 * noise(gen), plant.w + 50 * noise(gen),
-                                  plant.raw_position() + 0.0005 * noise(gen)));
+    in.push_back(boost_signals<T>(closed_loop_request(k), plant.p + 300 * noise(gen),
+                                  k >= speed_lost_from ? 0.0 : plant.w + 50 * noise(gen), plant.raw_position() + 0.0005 * noise(gen)));
     plant.advance(static_cast<double>(c.step(in.back()).duty));
   }
   return in;

@@ -19,7 +19,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -84,24 +83,6 @@ SupervisedStart<T> make_supervised() {
   return start;
 }
 
-/// The closed loop of bench::closed_loop_inputs() around the supervised controller (a copy of
-/// `start`); from step `dropout_from` on, the turbo speed reads 0.
-template <class T>
-std::vector<EcuSignals<T>> supervised_loop_inputs(SupervisedStart<T> start, long dropout_from) {
-  std::mt19937 gen(17);
-  std::normal_distribution<double> noise(0.0, 1.0);
-  auto& plant = start.plant;
-  std::vector<EcuSignals<T>> in;
-  in.reserve(12000);
-  for (long k = 0; k < 12000; ++k) {
-    const double speed = k >= dropout_from ? 0.0 : plant.w + 50 * noise(gen);
-    in.push_back(bench::boost_signals<T>(bench::closed_loop_request(k), plant.p + 300 * noise(gen), speed,
-                                         plant.raw_position() + 0.0005 * noise(gen)));
-    plant.advance(static_cast<double>(start.controller.step(in.back()).duty));
-  }
-  return in;
-}
-
 /// The controller from a fixed start, as the harness needs it: reset() restores the start.
 template <class T>
 struct StartedSupervised {
@@ -151,10 +132,10 @@ template <class T>
 void supervised_cases(const std::string& scalar_name) {
   const std::string base = "supervised/" + scalar_name;
   const auto s = make_supervised<T>();
-  count_class(base + "/healthy", s.controller, supervised_loop_inputs<T>(s, std::numeric_limits<long>::max()), 0u, 0.0, true);
+  count_class(base + "/healthy", s.controller, bench::closed_loop_inputs<T>(s.controller, s.plant), 0u, 0.0, true);
   // the reading at zero from the first step: the fallback from the dropout's debounce on; a
   // reading stuck at zero while the boost moves is also the stuck check's
-  count_class(base + "/boost_feedback", s.controller, supervised_loop_inputs<T>(s, 0),
+  count_class(base + "/boost_feedback", s.controller, bench::closed_loop_inputs<T>(s.controller, s.plant, 0),
               FaultStatus::turbo_speed_dropout | FaultStatus::turbo_speed_stuck | FaultStatus::fallback_boost_feedback, 0.99, true);
   // NaN and infinities, the servo running at the start: any fault, fallback and safe state may
   // follow (the outputs are checked by the tests)
