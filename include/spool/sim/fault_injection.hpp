@@ -82,7 +82,6 @@ struct FaultExperimentResult {
   double detection_time = NAN;       ///< s from the injection to the first fault or protection bit
   double reaction_time = NAN;        ///< s from the injection to the first fallback or safe-state bit
   double boost_peak = 0;             ///< Pa, true p_ic after the injection
-  double boost_excursion = 0;        ///< Pa, max(p_ic - request) after the injection, >= 0
   double turbo_speed_peak = 0;       ///< rad/s, true, after the injection
   std::uint32_t status_seen = 0;     ///< every bit the status showed after the injection
   std::uint32_t status_before = 0;   ///< every bit before it, from the end of the servo's search on: false alarms
@@ -171,7 +170,6 @@ template <class Supervised>
     if (std::isnan(res.reaction_time) && (y.status & detail::reaction_bits)) res.reaction_time = t;
     const double boost = p.engine_state()[plant::p_ic];
     res.boost_peak = std::max(res.boost_peak, boost);
-    res.boost_excursion = std::max(res.boost_excursion, boost - request);
     res.turbo_speed_peak = std::max(res.turbo_speed_peak, p.engine_state()[plant::w_tc]);
   }
   return res;
