@@ -10,8 +10,8 @@
 //              [--throttle-kp KP] [--throttle-ti S]
 //
 // --load in g per revolution (0: wide-open throttle), --from/--to in kPa. --all runs every set
-// point with each F_boost, and the thesis' feedback speed loop (Fig. 4.20) beside the default
-// one. The tuning options override BoostTuning's (design_boost_controller.hpp) and
+// point with each F_boost, then the default cascade with f_turb at the measured air flow and the
+// thesis' feedback speed loop (Fig. 4.20, f_turb at the measured air flow). The tuning options override BoostTuning's (design_boost_controller.hpp) and
 // BaselineTuning's defaults. Prints a table (or, with --json, one JSON object), writes
 // boost_step.csv (the first cascade), boost_step_baseline.csv, boost_step_limit.csv and
 // boost_step.png.
@@ -20,7 +20,7 @@
 // three set points (IMC F_boost) and the baseline, and writes one row per step and controller to
 // boost_sweep.csv (and prints them). The tuning and throttle options apply to the sweep; the
 // step and controller options (--rpm ... --boost, --all, --json) do not.
-// --all's row "Fig. 4.20 loop" is always the physical set point with the IMC F_boost.
+// --all's rows "measured m_a" and "Fig. 4.20 loop" are always the physical set point with the IMC F_boost.
 #include <spool/sim/boost_design.hpp>
 #include <spool/sim/boost_step.hpp>
 
@@ -44,9 +44,14 @@ using Integrator = ConditionalIntegrator<double>;
 using Imc = Pid<double, units::si::pressure, units::si::angular_velocity>;
 template <class F1, class FBoost>
 using ThesisCascade = BoostController<F1, FBoost, EmpiricalCompensator<double>>;
-/// the same with the thesis' speed loop of Fig. 4.20 (feedback only, back-calculation through f_turb)
+/// the default cascade with f_turb at the measured air flow, as in the thesis
+using MeasuredFlowCascade = BoostController<PhysicalSetpoint<double>, Imc, EmpiricalCompensator<double>, WastegateServo<double>, 10,
+                                            EcuSignals<double>, SpeedLoopStructure::reference_feedforward,
+                                            CompensatorAirFlow::measured>;
+/// the thesis' speed loop of Fig. 4.20 as published (feedback only, back-calculation through
+/// f_turb, f_turb at the measured air flow)
 using FeedbackCascade = BoostController<PhysicalSetpoint<double>, Imc, EmpiricalCompensator<double>, WastegateServo<double>, 10,
-                                        EcuSignals<double>, SpeedLoopStructure::feedback>;
+                                        EcuSignals<double>, SpeedLoopStructure::feedback, CompensatorAirFlow::measured>;
 
 struct Row {
   std::string name;
@@ -171,7 +176,9 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
   };
   for (const auto& [sp, fb] : cascades)
     if (!run_named(sp, fb)) return std::nullopt;
-  if (feedback_row && !run_cascade("physical + imc, Fig. 4.20 loop", std::type_identity<FeedbackCascade>{})) return std::nullopt;
+  if (feedback_row && (!run_cascade("physical + imc, measured m_a", std::type_identity<MeasuredFlowCascade>{}) ||
+                       !run_cascade("physical + imc, Fig. 4.20 loop", std::type_identity<FeedbackCascade>{})))
+    return std::nullopt;
 
   auto baseline = make_baseline(*cal, baseline_tuning);
   if (!baseline) {

@@ -58,7 +58,7 @@ struct HandComposed {
 
   explicit HandComposed(const Controller& c) : start(c) { reset(); }
   output step(const input& s) noexcept {
-    const CompensatorInput<T> op{s.air_flow, s.fuel_flow, s.ambient_pressure, s.ambient_temperature};
+    const CompensatorInput<T> op = Controller::compensator_input(s);
     if (servo.mode() != ServoMode::running) {
       speed.reset(units::Ratio<T>::from_value(T(1)), op);
       boost.reset_correction();

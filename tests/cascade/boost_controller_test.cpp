@@ -131,6 +131,71 @@ TEMPLATE_TEST_CASE("until the servo has found its stops the loops wait at the op
   CHECK(ran == 10);
 }
 
+TEMPLATE_TEST_CASE("f_turb^-1 runs at the requested air flow by default, at the air-mass meter's flow when chosen",
+                   "[cascade][boost_controller][air_flow]", float, double) {
+  using T = TestType;
+  using Measured = BoostController<ZeroSlopeSetpoint<T>, ConditionalIntegrator<T>, EmpiricalCompensator<T>, WastegateServo<T>, 10,
+                                   EcuSignals<T>, SpeedLoopStructure::reference_feedforward, CompensatorAirFlow::measured>;
+  static_assert(ThesisController<T>::compensator_air_flow == CompensatorAirFlow::requested);
+  BoostTuning tuning;
+  tuning.speed_ceiling = units::rad_per_s(ceiling);
+  const auto comp = design_empirical_compensator<T>(test::empirical_compensator).value();
+  auto requested = thesis_controller<T>();
+  auto measured = design_boost_controller<Measured>(zero_slope<T>(), comp, plant_models, tuning).value().controller;
+
+  // the throttle's loop lets the measured flow surge 25 % above the request, as in a boost rise
+  constexpr double request = 0.08, surge = 0.10;
+  auto run = [&](auto& c) {
+    plant::ElectricActuator actuator;
+    for (long k = 0; k < 10000 && c.servo().mode() == ServoMode::searching; ++k) {
+      const auto y = c.step(signals<T>(180e3, 120e3, 8000.0, actuator.sensor()));
+      actuator.step(static_cast<double>(y.duty), 1e-3);
+    }
+    REQUIRE(c.servo().mode() == ServoMode::running);
+    typename std::remove_cvref_t<decltype(c)>::output y{};
+    for (int j = 0; j < 25; ++j) {
+      auto s = signals<T>(180e3, 175e3, 12500.0, actuator.sensor());
+      s.air_flow = units::MassFlow<T>::from_value(T(surge));
+      y = c.step(s);
+      actuator.step(static_cast<double>(y.duty), 1e-3);
+    }
+    return y;
+  };
+  auto at = [](double m) {
+    auto s = signals<T>(180e3, 175e3, 12500.0, 0.5);
+    return CompensatorInput<T>{units::MassFlow<T>::from_value(T(m)), s.fuel_flow, s.ambient_pressure, s.ambient_temperature};
+  };
+  const T tol = std::is_same_v<T, float> ? T(2e-3) : T(1e-9);
+  // f_turb of the commanded position is the speed F_speed asked for (or, at a stop, the stop's
+  // speed), at the chosen flow only
+  auto check = [&](auto& c, double chosen, double other) {
+    const auto y = run(c);
+    const auto& f_turb = c.speed_loop().compensator();
+    INFO("saturation " << static_cast<int>(y.saturation));  // at a stop, virtual_speed is f_turb of the stop
+    const T v = y.virtual_speed.value();
+    CHECK(f_turb.speed(y.wastegate_request, at(chosen)).value() == Approx(v).epsilon(tol));
+    CHECK(std::abs(f_turb.speed(y.wastegate_request, at(other)).value() - v) > T(0.01) * v);
+  };
+  check(requested, request, surge);
+  check(measured, surge, request);
+  // the same request with the measured flow at the request: both choices command the same
+  auto same = [&](auto c) {
+    plant::ElectricActuator actuator;
+    for (long k = 0; k < 10000 && c.servo().mode() == ServoMode::searching; ++k) {
+      const auto y = c.step(signals<T>(180e3, 120e3, 8000.0, actuator.sensor()));
+      actuator.step(static_cast<double>(y.duty), 1e-3);
+    }
+    T u = 0;
+    for (int j = 0; j < 25; ++j) {
+      const auto y = c.step(signals<T>(180e3, 175e3, 12500.0, actuator.sensor()));
+      u = y.wastegate_request.value();
+      actuator.step(static_cast<double>(y.duty), 1e-3);
+    }
+    return u;
+  };
+  CHECK(same(thesis_controller<T>()) == same(design_boost_controller<Measured>(zero_slope<T>(), comp, plant_models, tuning).value().controller));
+}
+
 TEMPLATE_TEST_CASE("the composed controller steps without allocating and stays in its limits for any input",
                    "[cascade][boost_controller][hostile][alloc]", float, double) {
   using T = TestType;
@@ -149,10 +214,11 @@ TEMPLATE_TEST_CASE("the composed controller steps without allocating and stays i
     auto s = signals<T>(100e3 + 1e5 * random[k], 1e5 * (1 + random[(k + 1) % random.size()]), 1e4 * random[(k + 2) % random.size()],
                         0.5 + 0.3 * random[(k + 3) % random.size()]);
     const T h = hostile[k % hostile.size()];
-    switch (k % 6) {
+    switch (k % 7) {
       case 0: s.boost_pressure = units::Pressure<T>::from_value(h); break;
       case 1: s.turbo_speed = units::AngularVelocity<T>::from_value(h); break;
       case 2: s.air_flow = units::MassFlow<T>::from_value(h); break;
+      case 5: s.air_flow_request = units::MassFlow<T>::from_value(h); break;
       case 3: s.wastegate_raw_position = h; break;
       case 4: s.boost_pressure_request = units::Pressure<T>::from_value(h); break;
       default: s.ambient_temperature = units::Temperature<T>::from_value(h); break;

@@ -2,7 +2,7 @@
 //
 //   every N fast steps (the boost and speed loops, e.g. 10 ms):
 //     omega_ref = clamp(f1(p_ref, m_ref) + F_boost(p_ref - p_ic), 0, omega_max)   boost_loop.hpp
-//     u_wg      = f_turb^-1(omega_ref + F_speed(omega_ref - N_t), m_a, m_f)        speed_controller.hpp
+//     u_wg      = f_turb^-1(omega_ref + F_speed(omega_ref - N_t), m_c,SP, m_f)     speed_controller.hpp
 //                 (without the first omega_ref in the thesis' feedback structure)
 //   every fast step (e.g. 1 ms):
 //     duty      = servo(u_wg, wastegate position sensor)                           wastegate_servo.hpp
@@ -18,6 +18,12 @@
 // The speed loop's structure S is reference_feedforward by default (N_ref fed forward through
 // f_turb^-1, conditional integration at the stops; speed_controller.hpp); `feedback` is the
 // thesis' loop of Fig. 4.20 as published.
+//
+// The compensator's air flow A is the requested one by default, the m_c,SP that f1 reads too:
+// f_turb^-1 then gives the position that holds omega_ref at the air flow the engine settles
+// at. The thesis' f_turb reads the air-mass meter (`measured`); while the boost rises at part
+// load the throttle's loop lets the measured flow surge, and f_turb^-1 follows the surge
+// (docs/cascade/boost_controller.md, "The compensator's air flow").
 //
 // Swapping a method is a change of one type:
 //   BoostController<PhysicalSetpoint<float>, ConditionalIntegrator<float>, EmpiricalCompensator<float>>
@@ -42,9 +48,16 @@
 
 namespace spool {
 
+/// Which air flow the compensator f_turb (and its inverse) is evaluated at.
+enum class CompensatorAirFlow {
+  requested,  ///< the air-flow request m_c,SP, as f1: the flow the engine settles at
+  measured,   ///< the air-mass meter's m_a, as in the thesis
+};
+
 template <class Setpoint, class Correction, Compensator Comp, class Servo = WastegateServo<typename Setpoint::scalar>,
           std::uint32_t N = 10, class Signals = EcuSignals<typename Setpoint::scalar>,
-          SpeedLoopStructure SpeedLoop = SpeedLoopStructure::reference_feedforward>
+          SpeedLoopStructure SpeedLoop = SpeedLoopStructure::reference_feedforward,
+          CompensatorAirFlow AirFlow = CompensatorAirFlow::requested>
   requires(detail::check_ecu_signals<Signals, typename Setpoint::scalar>())
 class BoostController {
  public:
@@ -56,6 +69,7 @@ class BoostController {
   using servo_type = Servo;
   using input = Signals;
   static constexpr std::uint32_t slow_divider = N;
+  static constexpr CompensatorAirFlow compensator_air_flow = AirFlow;
 
   struct output {
     scalar duty;                                              ///< to the wastegate motor's PWM
@@ -89,6 +103,16 @@ class BoostController {
     last_position_ = scalar(1);
   }
 
+  /// Where f_turb and f_turb^-1 are evaluated for the signals `s`: the air flow chosen by
+  /// AirFlow, the fuel flow and the ambient conditions.
+  [[nodiscard]] static constexpr const units::MassFlow<scalar>& compensator_air_flow_of(const input& s) noexcept {
+    if constexpr (AirFlow == CompensatorAirFlow::requested) return s.air_flow_request;
+    else return s.air_flow;
+  }
+  [[nodiscard]] static constexpr CompensatorInput<scalar> compensator_input(const input& s) noexcept {
+    return {compensator_air_flow_of(s), s.fuel_flow, s.ambient_pressure, s.ambient_temperature};
+  }
+
   static constexpr auto& reference_of(input& in) noexcept { return in.boost_pressure_request; }
   static constexpr const scalar& command_of(const output& out) noexcept { return out.duty; }
 
@@ -105,7 +129,6 @@ class BoostController {
   // step(s) is compiled without the supervisor's paths (its counts: docs/performance.md)
   template <bool Supervised>
   [[nodiscard]] output step_with(const input& s, const authority& a) noexcept {
-    const CompensatorInput<scalar> op{s.air_flow, s.fuel_flow, s.ambient_pressure, s.ambient_temperature};
     auto& slow = chain_.outer().block();
     // held by the servo (its search or fault: at the open wastegate) or by the supervisor (at a.position)
     const bool running = chain_.inner().mode() == ServoMode::running;
@@ -114,7 +137,7 @@ class BoostController {
     // what the supervisor holds is what is reported, in any mode of the servo (open unless running)
     const bool reported = Supervised && a.hold_position;
     if (!running || imposed) {
-      slow.inner().reset(units::Ratio<scalar>::from_value(held_at), op);
+      slow.inner().reset(units::Ratio<scalar>::from_value(held_at), compensator_input(s));
       slow.outer().reset_correction();
       last_position_ = held_at;
     }
@@ -129,7 +152,7 @@ class BoostController {
       in.outer.outer.wastegate_position = units::Ratio<scalar>::from_value(last_position_);
       in.outer.outer.turbo_speed = s.turbo_speed;
       in.outer.inner.measurement = s.turbo_speed;
-      in.outer.inner.operating_point = op;
+      in.outer.inner.operating_point = compensator_input(s);
     }
     in.inner.raw_position = s.wastegate_raw_position;
     const auto loops = chain_.outer().step(in.outer);

@@ -165,7 +165,7 @@ class SupervisedBoostController {
       fallback_running_ = false;
     } else if (!speed_used) {
       f |= FaultStatus::fallback_boost_feedback;
-      const CompensatorInput<T> op{s.air_flow, s.fuel_flow, s.ambient_pressure, s.ambient_temperature};
+      const CompensatorInput<T> op = Controller::compensator_input(s);
       const auto& f_turb = controller_.speed_loop().compensator();
       const SetpointInput<T> request{limited.boost_pressure_request, s.air_flow_request, s.ambient_pressure, s.ambient_temperature};
       const bool entering = !fallback_running_, slow = controller_.slow_loops_due();
