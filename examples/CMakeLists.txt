@@ -50,7 +50,7 @@ if(SPOOL_BUILD_TESTS)
   set_tests_properties(example.fault_injection PROPERTIES PASS_REGULAR_EXPRESSION "no turbo overspeed, no overboost beyond the limit"
                        LABELS "example;sweep")
   # a few runs of the Monte Carlo study (docs/reliability.md has the 200 of a full run)
-  add_test(NAME example.monte_carlo COMMAND monte_carlo --runs 6 --out ${CMAKE_CURRENT_BINARY_DIR})
+  add_test(NAME example.monte_carlo COMMAND monte_carlo --runs 200 --seed 1 --out ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(example.monte_carlo PROPERTIES PASS_REGULAR_EXPRESSION "no instability" LABELS "example;sweep")
   add_test(NAME example.actuator_pd COMMAND actuator_pd)
   set_tests_properties(example.actuator_pd PROPERTIES PASS_REGULAR_EXPRESSION "settle" LABELS example)
