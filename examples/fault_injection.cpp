@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
   const InjectedFault faults[] = {InjectedFault::none,          InjectedFault::turbo_speed_dropout, InjectedFault::turbo_speed_stuck,
                                   InjectedFault::turbo_speed_noise, InjectedFault::turbo_speed_low, InjectedFault::boost_open_circuit,
                                   InjectedFault::boost_low,     InjectedFault::position_open_circuit, InjectedFault::motor_open_circuit,
-                                  InjectedFault::request_above_limit};
+                                  InjectedFault::wastegate_seized, InjectedFault::wastegate_sticking, InjectedFault::request_above_limit};
   struct Row {
     InjectedFault fault;
     FaultExperimentResult r;

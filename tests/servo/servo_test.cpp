@@ -336,3 +336,22 @@ TEMPLATE_TEST_CASE("the servo's step is finite, within the PWM limits and alloca
   CHECK(ok);
   CHECK(counted == 0);
 }
+
+TEST_CASE("a raised Coulomb friction holds the valve against a weaker drive and gives way to a stronger one",
+          "[actuator][faults]") {
+  plant::ElectricActuator act;  // no exhaust force
+  act.set_position(0.5);
+  const auto& p = act.parameters();
+  act.set_coulomb_friction(0.8 * p.gain / (2.0 * p.time_constant));  // 320 travel/s^2
+  CHECK(p.coulomb == Approx(320.0));
+  // (3.38) from rest the motor's acceleration is K u / T, u = duty - 0.5: 16 * 0.25 / 0.02 = 200,
+  // below the friction: stiction holds the valve
+  for (int k = 0; k < 200; ++k) act.step(0.75, 1e-3);
+  CHECK(act.position() == 0.5);
+  // full duty, 400: it moves, towards the steady speed (K u - v) / T = a_c, v = 1.6 travel/s
+  for (int k = 0; k < 100; ++k) act.step(1.0, 1e-3);
+  CHECK(act.position() > 0.6);
+  CHECK(act.position() < 0.5 + 1.6 * 0.1);
+  act.set_coulomb_friction(std::numeric_limits<double>::quiet_NaN());  // ignored
+  CHECK(p.coulomb == Approx(320.0));
+}

@@ -172,6 +172,8 @@ class ElectricActuator {
     x_ = x;
     v_ = 0.0;
   }
+  /// Sets the Coulomb friction a_c, travel/s^2 (a fouled shaft: for fault injection).
+  void set_coulomb_friction(double a) noexcept { p_.coulomb = std::isfinite(a) ? std::max(a, 0.0) : p_.coulomb; }
   /// Blocks the valve (a seized actuator) between the given positions.
   void restrict_travel(double lo, double hi) noexcept {
     lo_ = lo;

@@ -11,6 +11,9 @@
 //   boost_low                p_ic reads 40 kPa low                (a drifted sensor: a real overboost risk)
 //   position_open_circuit    the wastegate position reads 0 (below the closed stop)
 //   motor_open_circuit       the motor gets no drive (the plant sees the idle duty)
+//   wastegate_seized         the valve seizes where it is (a jammed shaft: the motor stalls)
+//   wastegate_sticking       the valve's friction rises to 0.8 of the motor's force (a fouled
+//                            shaft: it still moves, under a high duty)
 //   request_above_limit      no fault: the request steps above the overboost limit (the protection)
 //
 // Half a second after the fault the request steps back down, a second later up again, so that
@@ -46,6 +49,8 @@ enum class InjectedFault {
   boost_low,
   position_open_circuit,
   motor_open_circuit,
+  wastegate_seized,
+  wastegate_sticking,
   request_above_limit,
 };
 
@@ -60,6 +65,8 @@ enum class InjectedFault {
     case InjectedFault::boost_low: return "boost_low";
     case InjectedFault::position_open_circuit: return "position_open_circuit";
     case InjectedFault::motor_open_circuit: return "motor_open_circuit";
+    case InjectedFault::wastegate_seized: return "wastegate_seized";
+    case InjectedFault::wastegate_sticking: return "wastegate_sticking";
     case InjectedFault::request_above_limit: return "request_above_limit";
   }
   return "?";
@@ -133,6 +140,14 @@ template <class Supervised>
     if (faulty && !down && f.fault == InjectedFault::request_above_limit) request = f.request_above_limit;
     plant::EngineMeasurements m = p.measurements();
     if (k + 1 == n_fault) stuck = m.turbo_speed;
+    if (k == n_fault && f.fault == InjectedFault::wastegate_seized) {
+      const double x = p.actuator().position();
+      p.restrict_wastegate_travel(x, x);
+    }
+    if (k == n_fault && f.fault == InjectedFault::wastegate_sticking) {
+      const auto& a = p.actuator().parameters();
+      p.set_wastegate_friction(0.8 * a.gain / (2.0 * a.time_constant));
+    }
     if (faulty) {
       switch (f.fault) {
         case InjectedFault::turbo_speed_dropout: m.turbo_speed = 0; break;

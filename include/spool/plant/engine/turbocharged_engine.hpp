@@ -185,6 +185,10 @@ class TurbochargedEngine {
   [[nodiscard]] const EngineMeasurements& measurements() const noexcept { return sensors_.readings(); }
   [[nodiscard]] const EngineState& engine_state() const noexcept { return sim_.state(); }
   [[nodiscard]] const ElectricActuator& actuator() const noexcept { return actuator_; }
+  /// Blocks the wastegate valve between two positions (a seized shaft: lo = hi), for fault injection.
+  void restrict_wastegate_travel(double lo, double hi) noexcept { actuator_.restrict_travel(lo, hi); }
+  /// Sets the wastegate's Coulomb friction, travel/s^2 (a fouled shaft), for fault injection.
+  void set_wastegate_friction(double coulomb) noexcept { actuator_.set_coulomb_friction(coulomb); }
   [[nodiscard]] const EngineSimulator& engine() const noexcept { return sim_; }
   [[nodiscard]] EngineSignals signals() const noexcept { return sim_.signals(); }
   [[nodiscard]] double time() const noexcept { return sim_.time(); }
