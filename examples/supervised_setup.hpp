@@ -42,6 +42,10 @@ inline SupervisorOptions experiment_supervisor(const plant::MeanValueEngine& eng
   // the engine model's compressor (the basic ellipse, (3.4)-(3.10)) has its highest pressure
   // ratio at zero flow on every speed line: no surge side to limit against
   so.surge_limit = false;
+  // the servo follows within 2 % of travel 80 ms after a step (docs/servo/servo.md): a valve
+  // 5 % behind its request under a pushing duty for 400 ms is stuck or sticking; the default band
+  // (0.15) let a sticking valve stand 8 % off for good (fault_injection's wastegate_sticking)
+  so.tracking_band = 0.05;
   return so;
 }
 
