@@ -6,7 +6,7 @@
 //                shut, the fall with it open;
 //   saturated    requests out of reach both ways, 1 s each: the compensator at both stops, the
 //                ceiling on omega_ref, the integrators held;
-//   nonfinite    NaN and infinities: the request, boost pressure, turbo speed, air flow,
+//   nonfinite    NaN and infinities: the request, boost pressure, turbo speed, air flow (and its request),
 //                position reading and ambient pressure one at a time, then every signal at once;
 //   searching    the servo's start-up search (a controller from searching_controller()), the
 //                loops held at the open wastegate, a valve still sweeping at the 8 s timeout;
@@ -87,7 +87,7 @@ std::vector<EcuSignals<T>> nonfinite_inputs() {
       case 0: s.boost_pressure_request = Pressure<T>::from_value(b); break;
       case 1: s.boost_pressure = Pressure<T>::from_value(b); break;
       case 2: s.turbo_speed = AngularVelocity<T>::from_value(b); break;
-      case 3: s.air_flow = MassFlow<T>::from_value(b); break;
+      case 3: s.air_flow = s.air_flow_request = MassFlow<T>::from_value(b); break;  // the measured flow and its request
       case 4: s.wastegate_raw_position = b; break;
       case 5: s.ambient_pressure = Pressure<T>::from_value(b); break;
       default: {

@@ -73,8 +73,15 @@ TEMPLATE_TEST_CASE("without a turbo speed the boost pressure alone drives the wa
   auto s = supervised<T>();
   plant::ElectricActuator actuator;
   start(s, actuator);
+  // the air-mass meter reads 0.09 kg/s against the request's 0.08: f_turb and its inverse must
+  // be evaluated where the cascade's compensator is (the request, by default) for the switch
+  // to be bumpless and the PI's position to be the one worked out below
+  auto surged = [](EcuSignals<T> in) {
+    in.air_flow = units::MassFlow<T>::from_value(T(0.09));
+    return in;
+  };
   auto step = [&](double n, double p, double request = p_request) {
-    const auto y = s.step(signals<T>(request, p, n, actuator.sensor()));
+    const auto y = s.step(surged(signals<T>(request, p, n, actuator.sensor())));
     actuator.step(static_cast<double>(y.duty), 1e-3);
     return y;
   };
@@ -86,7 +93,7 @@ TEMPLATE_TEST_CASE("without a turbo speed the boost pressure alone drives the wa
   auto copy_actuator = actuator;
   int k = 0;
   for (;; ++k) {
-    const auto c = copy.step(signals<T>(p_request, p_boost, n_turbo, copy_actuator.sensor()));
+    const auto c = copy.step(surged(signals<T>(p_request, p_boost, n_turbo, copy_actuator.sensor())));
     copy_actuator.step(static_cast<double>(c.duty), 1e-3);
     const auto y = step(0.0, p_boost);
     if (!(y.status & FaultStatus::fallback_boost_feedback)) REQUIRE((same_bits(y.duty, c.duty) && y.status == 0));
@@ -303,7 +310,7 @@ TEMPLATE_TEST_CASE("the supervised controller stays within its limits for any in
       case 3: in.wastegate_raw_position = h; break;
       case 4: in.boost_pressure_request = units::Pressure<T>::from_value(h); break;
       case 5: in.ambient_pressure = units::Pressure<T>::from_value(h); break;
-      default: break;
+      default: in.air_flow_request = units::MassFlow<T>::from_value(h); break;
     }
     const auto y = s.step(in);
     actuator.step(static_cast<double>(y.duty), 1e-3);

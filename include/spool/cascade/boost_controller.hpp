@@ -16,14 +16,14 @@
 //     when the servo starts to follow.
 //
 // The speed loop's structure S is reference_feedforward by default (N_ref fed forward through
-// f_turb^-1, conditional integration at the stops; speed_controller.hpp); `feedback` is the
-// thesis' loop of Fig. 4.20 as published.
+// f_turb^-1, conditional integration at the stops; speed_controller.hpp); `feedback`, with the
+// air flow A `measured`, is the thesis' loop of Fig. 4.20 as published.
 //
 // The compensator's air flow A is the requested one by default, the m_c,SP that f1 reads too:
 // f_turb^-1 then gives the position that holds omega_ref at the air flow the engine settles
 // at. The thesis' f_turb reads the air-mass meter (`measured`); while the boost rises at part
 // load the throttle's loop lets the measured flow surge, and f_turb^-1 follows the surge
-// (docs/cascade/boost_controller.md, "The compensator's air flow").
+// (docs/cascade/boost_controller.md, the fourth of the choices beyond the thesis).
 //
 // Swapping a method is a change of one type:
 //   BoostController<PhysicalSetpoint<float>, ConditionalIntegrator<float>, EmpiricalCompensator<float>>

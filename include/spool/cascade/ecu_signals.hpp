@@ -17,10 +17,10 @@ namespace spool {
 template <std::floating_point T>
 struct EcuSignals {
   units::Pressure<T> boost_pressure_request;  ///< p_ic,ref
-  units::MassFlow<T> air_flow_request;        ///< m_c,SP, for the set point (4.13) and (4.14)
+  units::MassFlow<T> air_flow_request;        ///< m_c,SP, for the set point (4.13), (4.14) and, by default, f_turb
   units::Pressure<T> boost_pressure;          ///< p_ic, after the intercooler
   units::AngularVelocity<T> turbo_speed;      ///< N_t
-  units::MassFlow<T> air_flow;                ///< m_a, from the air-mass meter
+  units::MassFlow<T> air_flow;                ///< m_a, from the air-mass meter (the supervisor's checks; f_turb if chosen)
   units::MassFlow<T> fuel_flow;               ///< m_f, from the injection
   units::Pressure<T> ambient_pressure;        ///< p_amb, also taken as the compressor inlet p_01
   units::Temperature<T> ambient_temperature;  ///< T_amb, also taken as T_01
@@ -60,9 +60,9 @@ consteval bool check_ecu_signals() {
   static_assert(signal_is<S, get_boost_pressure, units::Pressure<T>>(), "The signal `boost_pressure` must be a units::Pressure of the controller's scalar type.");
   static_assert(has_signal<S, get_turbo_speed>, "The controller's signals have no `turbo_speed`: F_speed feeds back on the measured turbo speed.");
   static_assert(signal_is<S, get_turbo_speed, units::AngularVelocity<T>>(), "The signal `turbo_speed` must be a units::AngularVelocity of the controller's scalar type.");
-  static_assert(has_signal<S, get_air_flow>, "The controller's signals have no `air_flow`: the compensator f_turb needs the engine's air flow.");
+  static_assert(has_signal<S, get_air_flow>, "The controller's signals have no `air_flow`: the air-mass meter's flow is part of the bundle (f_turb reads it with CompensatorAirFlow::measured, the supervisor's checks always).");
   static_assert(signal_is<S, get_air_flow, units::MassFlow<T>>(), "The signal `air_flow` must be a units::MassFlow of the controller's scalar type.");
-  static_assert(has_signal<S, get_fuel_flow>, "The controller's signals have no `fuel_flow`: the compensator f_turb needs the exhaust flow m_a + m_f.");
+  static_assert(has_signal<S, get_fuel_flow>, "The controller's signals have no `fuel_flow`: the compensator f_turb needs the exhaust flow, air plus fuel.");
   static_assert(signal_is<S, get_fuel_flow, units::MassFlow<T>>(), "The signal `fuel_flow` must be a units::MassFlow of the controller's scalar type.");
   static_assert(has_signal<S, get_ambient_pressure>, "The controller's signals have no `ambient_pressure`: f1 and f_turb need it.");
   static_assert(signal_is<S, get_ambient_pressure, units::Pressure<T>>(), "The signal `ambient_pressure` must be a units::Pressure of the controller's scalar type.");

@@ -22,8 +22,8 @@ namespace spool {
 
 template <std::floating_point T>
 struct CompensatorInput {
-  units::MassFlow<T> air_flow;                ///< m_a, the engine's air flow
-  units::MassFlow<T> fuel_flow;               ///< m_f; the exhaust flow is m_a + m_f
+  units::MassFlow<T> air_flow;                ///< the engine's air flow (in BoostController its request by default)
+  units::MassFlow<T> fuel_flow;               ///< m_f; the exhaust flow is air_flow + m_f
   units::Pressure<T> ambient_pressure;        ///< p_amb
   units::Temperature<T> ambient_temperature;  ///< T_amb
 };
