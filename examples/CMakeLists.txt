@@ -47,11 +47,13 @@ if(SPOOL_BUILD_TESTS)
   set_tests_properties(example.boost_sweep PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*boost_sweep.csv" LABELS "example;sweep")
   # every fault experiment: in the sweep label, which the sanitizer preset leaves out
   add_test(NAME example.fault_injection COMMAND fault_injection --out ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(example.fault_injection PROPERTIES PASS_REGULAR_EXPRESSION "no turbo overspeed, no overboost beyond the limit"
+  # (a pass expression overrides the exit code: it names both of the program's conditions)
+  set_tests_properties(example.fault_injection PROPERTIES
+                       PASS_REGULAR_EXPRESSION "no turbo overspeed, no overboost beyond the limit\nno false alarm before any injection"
                        LABELS "example;sweep")
-  # a few runs of the Monte Carlo study (docs/reliability.md has the 200 of a full run)
+  # the whole Monte Carlo study of docs/reliability.md: no instability, no false alarm
   add_test(NAME example.monte_carlo COMMAND monte_carlo --runs 200 --seed 1 --out ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(example.monte_carlo PROPERTIES PASS_REGULAR_EXPRESSION "no instability" LABELS "example;sweep")
+  set_tests_properties(example.monte_carlo PROPERTIES PASS_REGULAR_EXPRESSION "no instability, no false alarm" LABELS "example;sweep")
   add_test(NAME example.actuator_pd COMMAND actuator_pd)
   set_tests_properties(example.actuator_pd PROPERTIES PASS_REGULAR_EXPRESSION "settle" LABELS example)
 endif()

@@ -5,7 +5,9 @@
 // time to detect and to react, the largest boost pressure, its largest excess over and shortfall
 // under the fault-free run (the excursion the fault causes) and the largest turbo speed, against the
 // configured overboost limit and the turbo's speed limit. Exits 1 if any experiment overspeeds
-// the turbo or overboosts beyond the limit.
+// the turbo or overboosts beyond the limit, or raises a status bit before its injection (a false
+// alarm). The last experiment, overspeed_limit_15000, is no fault: the hard overspeed limit
+// calibrated at 15 000 rad/s, below the speed the request needs, to show it at work.
 // Writes fault_<name>.csv and fault_<name>.png for each and fault_injection.csv (the table).
 //
 //   fault_injection [--only NAME] [--json] [--out DIR]
@@ -70,25 +72,41 @@ int main(int argc, char** argv) {
                                   InjectedFault::boost_low,     InjectedFault::position_open_circuit, InjectedFault::motor_open_circuit,
                                   InjectedFault::wastegate_seized, InjectedFault::wastegate_sticking, InjectedFault::request_above_limit};
   struct Row {
-    InjectedFault fault;
+    std::string name;
     FaultExperimentResult r;
   };
   std::vector<Row> rows;
+  auto run = [&](const std::string& name, const examples::Supervised& controller, const FaultExperimentOptions& options) {
+    auto r = run_fault_experiment(engine, controller, options);
+    if (!r) {
+      std::fprintf(stderr, "fault_injection: %s\n", r.error().message.c_str());
+      return false;
+    }
+    const std::string stem = out + "/fault_" + name;
+    if (!r->trace.write_csv(stem + ".csv")) {
+      std::fprintf(stderr, "fault_injection: cannot write %s.csv\n", stem.c_str());
+      return false;
+    }
+    plot(stem, *r, name.c_str());
+    rows.push_back({name, std::move(*r)});
+    return true;
+  };
   for (auto f : faults) {
     if (!only.empty() && only != name_of(f)) continue;
     x.fault = f;
-    auto r = run_fault_experiment(engine, *supervised, x);
-    if (!r) {
-      std::fprintf(stderr, "fault_injection: %s\n", r.error().message.c_str());
-      return 1;
-    }
-    const std::string stem = out + "/fault_" + name_of(f);
-    if (!r->trace.write_csv(stem + ".csv")) {
-      std::fprintf(stderr, "fault_injection: cannot write %s.csv\n", stem.c_str());
-      return 1;
-    }
-    plot(stem, *r, name_of(f));
-    rows.push_back({f, std::move(*r)});
+    if (!run(name_of(f), *supervised, x)) return 1;
+  }
+  // the hard overspeed limit at work: no fault, the limit calibrated below the speed the 210 kPa
+  // request needs (about 15 300 rad/s), the cascade's ceiling as designed; from the step on
+  if (only.empty() || only == "overspeed_limit_15000") {
+    SupervisorOptions low = so;
+    low.overspeed_limit = units::rad_per_s(15000.0);
+    const auto limited = examples::design_experiment_controller(engine, x.step, "fault_injection", low);
+    if (!limited) return 1;
+    FaultExperimentOptions lx = x;
+    lx.fault = InjectedFault::none;
+    lx.fault_at = 0.0;
+    if (!run("overspeed_limit_15000", *limited, lx)) return 1;
   }
   if (rows.empty()) {
     std::fprintf(stderr, "fault_injection: no experiment is called %s\n", only.c_str());
@@ -98,7 +116,7 @@ int main(int argc, char** argv) {
   // the boost excursion a fault causes, against the fault-free run after it: the largest excess
   // (towards overboost) and the largest shortfall (torque lost)
   std::vector<double> excess(rows.size(), NAN), shortfall(rows.size(), NAN);
-  if (rows.front().fault == InjectedFault::none) {
+  if (rows.front().name == name_of(InjectedFault::none)) {
     const auto ref = rows.front().r.trace.column("boost");
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const auto& r = rows[i].r;
@@ -113,8 +131,11 @@ int main(int argc, char** argv) {
   }
   const double overboost = so.overboost_limit.value();
   bool safe = true;
-  for (const auto& row : rows)
+  bool quiet = true;  // no status bit before any injection: no false alarm
+  for (const auto& row : rows) {
     safe = safe && row.r.turbo_speed_peak <= speed_limit && row.r.boost_peak <= overboost;
+    quiet = quiet && row.r.status_before == 0;
+  }
   std::FILE* csv = std::fopen((out + "/fault_injection.csv").c_str(), "w");
   if (!csv) {
     std::fprintf(stderr, "fault_injection: cannot write %s/fault_injection.csv\n", out.c_str());
@@ -132,7 +153,7 @@ int main(int argc, char** argv) {
   }
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const auto& r = rows[i].r;
-    const char* name = name_of(rows[i].fault);
+    const char* name = rows[i].name.c_str();
     std::fprintf(csv, "%s,%s,%s,%.4f,%.4f,%.2f,%.2f,%.2f,%.1f\n", name, examples::status_names(r.status_seen).c_str(), examples::status_names(r.status_before).c_str(),
                  r.detection_time, r.reaction_time, r.boost_peak / 1e3, excess[i] / 1e3, shortfall[i] / 1e3, r.turbo_speed_peak);
     if (json)
@@ -149,9 +170,9 @@ int main(int argc, char** argv) {
                   examples::status_names(r.status_before).c_str());
   }
   std::fclose(csv);
-  if (json) std::printf("}, \"safe\": %s}\n", safe ? "true" : "false");
-  else std::printf("%s\nwrote %s/fault_injection.csv and fault_<name>.csv/.png\n",
+  if (json) std::printf("}, \"safe\": %s, \"false_alarms\": %s}\n", safe ? "true" : "false", quiet ? "false" : "true");
+  else std::printf("%s\n%s\nwrote %s/fault_injection.csv and fault_<name>.csv/.png\n",
                    safe ? "no turbo overspeed, no overboost beyond the limit" : "UNSAFE: an overspeed or an overboost beyond the limit",
-                   out.c_str());
-  return safe ? 0 : 1;
+                   quiet ? "no false alarm before any injection" : "FALSE ALARM: a status bit before an injection", out.c_str());
+  return safe && quiet ? 0 : 1;
 }

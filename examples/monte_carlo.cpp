@@ -8,8 +8,9 @@
 // after the servo's search (false alarms); a plant on which the servo's start-up search does
 // not finish is reported and counted as a failure. Prints the distribution, writes
 // monte_carlo.csv (one row per run) and monte_carlo.png (the overshoot histogram). Exits 1 when a
-// run is unstable (a swing wider than 5 % of the step) or its search fails, or fewer than 95 %
-// of the runs overshoot by at most 10 %.
+// run is unstable (a swing wider than 5 % of the step), raises a status bit (every plant is
+// healthy: a false alarm) or its search fails, or fewer than 95 % of the runs overshoot by at
+// most 10 %.
 //
 //   monte_carlo [--runs 200] [--seed 1] [--out DIR]
 #include <algorithm>
@@ -222,7 +223,8 @@ int main(int argc, char** argv) {
                  "plot '" + out + "/monte_carlo.csv' every ::1 using (0.5*floor(200*$8)+0.25):(1) smooth frequency with boxes title '" +
                  std::to_string(runs) + " runs'\n");
   std::printf("wrote %s/monte_carlo.csv%s\n", out.c_str(), std::system("command -v gnuplot >/dev/null 2>&1") == 0 ? " and monte_carlo.png" : "");
-  const bool ok = unstable == 0 && failed == 0 && within >= 0.95 * n;
-  std::printf("%s\n", ok ? "no instability, overshoot at most 10 % in at least 95 % of runs" : "FAILED: see the figures above");
+  // every plant is healthy: a status bit is a false alarm
+  const bool ok = unstable == 0 && failed == 0 && alarms == 0 && within >= 0.95 * n;
+  std::printf("%s\n", ok ? "no instability, no false alarm, overshoot at most 10 % in at least 95 % of runs" : "FAILED: see the figures above");
   return ok ? 0 : 1;
 }

@@ -70,10 +70,12 @@ inline std::string status_names(std::uint32_t s) {
   return r.empty() ? "-" : r;
 }
 
-/// Calibrates on `engine` at the operating point of `o` and designs the supervised cascade;
-/// nullopt (with the reason on stderr) if any step fails.
+/// Calibrates on `engine` at the operating point of `o` and designs the supervised cascade, with
+/// the supervisor's `calibration` (experiment_supervisor(engine) if none); nullopt (with the
+/// reason on stderr) if any step fails.
 inline std::optional<Supervised> design_experiment_controller(const plant::MeanValueEngine& engine, const sim::BoostStepOptions& o,
-                                                             const char* program) {
+                                                             const char* program,
+                                                             const std::optional<SupervisorOptions>& calibration = std::nullopt) {
   sim::BoostCalibrationOptions co;
   co.identification_rpm = o.engine_speed_rpm;
   co.identification_load = o.air_per_rev;
@@ -90,7 +92,7 @@ inline std::optional<Supervised> design_experiment_controller(const plant::MeanV
     return std::nullopt;
   }
   auto supervised = design_supervised_boost_controller<Supervised>(cascade->controller, cal->map, cal->models(),
-                                                                   experiment_supervisor(engine));
+                                                                   calibration ? *calibration : experiment_supervisor(engine));
   if (!supervised) {
     std::fprintf(stderr, "%s: %s\n", program, supervised.error().message.c_str());
     return std::nullopt;
