@@ -6,8 +6,10 @@
 // under the fault-free run (the excursion the fault causes) and the largest turbo speed, against the
 // configured overboost limit and the turbo's speed limit. Exits 1 if any experiment overspeeds
 // the turbo or overboosts beyond the limit, or raises a status bit before its injection (a false
-// alarm). The last experiment, overspeed_limit_15000, is no fault: the hard overspeed limit
-// calibrated at 15 000 rad/s, below the speed the request needs, to show it at work.
+// alarm). Two experiments with another calibration follow the table's faults, to show a
+// protection at work: overspeed_limit_15000, no fault but the hard overspeed limit calibrated at
+// 15 000 rad/s, below the speed the request needs; wastegate_sticking_default_band, the sticking
+// valve with the default tracking band, where the motor's I2t budget finds it.
 // Writes fault_<name>.csv and fault_<name>.png for each and fault_injection.csv (the table).
 //
 //   fault_injection [--only NAME] [--json] [--out DIR]
@@ -25,8 +27,8 @@ namespace {
 using namespace spool;
 using namespace spool::sim;
 
-bool plot(const std::string& stem, const FaultExperimentResult& r, const char* title) {
-  const std::string xr = "set xrange [" + std::to_string(r.fault_time - 1.0) + ":" + std::to_string(r.fault_time + 3.0) + "]\n";
+bool plot(const std::string& stem, const FaultExperimentResult& r, const char* title, double after) {
+  const std::string xr = "set xrange [" + std::to_string(r.fault_time - 1.0) + ":" + std::to_string(r.fault_time + after) + "]\n";
   return examples::plot(
       stem + ".gp",
       "set terminal pngcairo size 1000,1000 noenhanced\nset output '" + stem + ".png'\nset datafile separator ','\nset grid\n" + xr +
@@ -76,7 +78,8 @@ int main(int argc, char** argv) {
     FaultExperimentResult r;
   };
   std::vector<Row> rows;
-  auto run = [&](const std::string& name, const examples::Supervised& controller, const FaultExperimentOptions& options) {
+  auto run = [&](const std::string& name, const examples::Supervised& controller, const FaultExperimentOptions& options,
+                 double plotted_after = 3.0) {
     auto r = run_fault_experiment(engine, controller, options);
     if (!r) {
       std::fprintf(stderr, "fault_injection: %s\n", r.error().message.c_str());
@@ -87,7 +90,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "fault_injection: cannot write %s.csv\n", stem.c_str());
       return false;
     }
-    plot(stem, *r, name.c_str());
+    plot(stem, *r, name.c_str(), plotted_after);
     rows.push_back({name, std::move(*r)});
     return true;
   };
@@ -107,6 +110,18 @@ int main(int argc, char** argv) {
     lx.fault = InjectedFault::none;
     lx.fault_at = 0.0;
     if (!run("overspeed_limit_15000", *limited, lx)) return 1;
+  }
+  // the I2t budget at work: the sticking valve with the supervisor's default tracking band
+  // (0.15), which the valve's standing error (0.08) stays inside, for 16 s after the step
+  if (only.empty() || only == "wastegate_sticking_default_band") {
+    SupervisorOptions wide = so;
+    wide.tracking_band = SupervisorOptions{}.tracking_band;
+    const auto controller = examples::design_experiment_controller(engine, x.step, "fault_injection", wide);
+    if (!controller) return 1;
+    FaultExperimentOptions lx = x;
+    lx.fault = InjectedFault::wastegate_sticking;
+    lx.step.after = 16.0;
+    if (!run("wastegate_sticking_default_band", *controller, lx, 14.0)) return 1;
   }
   if (rows.empty()) {
     std::fprintf(stderr, "fault_injection: no experiment is called %s\n", only.c_str());
