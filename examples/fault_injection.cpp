@@ -64,10 +64,13 @@ int main(int argc, char** argv) {
   x.step.after = 4.5;
   x.fault_at = 1.5;
   x.request_above_limit = 245e3;
-  const auto supervised = examples::design_experiment_controller(engine, x.step, "fault_injection");
+  // calibrated once: the experiments with another supervisor calibration share the cascade
+  const auto cascade = examples::design_experiment_cascade(engine, x.step, "fault_injection");
+  if (!cascade) return 1;
+  const SupervisorOptions so = examples::experiment_supervisor(engine);
+  const auto supervised = examples::supervise(*cascade, so, "fault_injection");
   if (!supervised) return 1;
   const double speed_limit = engine.parameters().turbo_speed_limit;
-  const SupervisorOptions so = examples::experiment_supervisor(engine);
 
   const InjectedFault faults[] = {InjectedFault::none,          InjectedFault::turbo_speed_dropout, InjectedFault::turbo_speed_stuck,
                                   InjectedFault::turbo_speed_noise, InjectedFault::turbo_speed_low, InjectedFault::boost_open_circuit,
@@ -104,7 +107,7 @@ int main(int argc, char** argv) {
   if (only.empty() || only == "overspeed_limit_15000") {
     SupervisorOptions low = so;
     low.overspeed_limit = units::rad_per_s(15000.0);
-    const auto limited = examples::design_experiment_controller(engine, x.step, "fault_injection", low);
+    const auto limited = examples::supervise(*cascade, low, "fault_injection");
     if (!limited) return 1;
     FaultExperimentOptions lx = x;
     lx.fault = InjectedFault::none;
@@ -116,7 +119,7 @@ int main(int argc, char** argv) {
   if (only.empty() || only == "wastegate_sticking_default_band") {
     SupervisorOptions wide = so;
     wide.tracking_band = SupervisorOptions{}.tracking_band;
-    const auto controller = examples::design_experiment_controller(engine, x.step, "fault_injection", wide);
+    const auto controller = examples::supervise(*cascade, wide, "fault_injection");
     if (!controller) return 1;
     FaultExperimentOptions lx = x;
     lx.fault = InjectedFault::wastegate_sticking;

@@ -70,12 +70,16 @@ inline std::string status_names(std::uint32_t s) {
   return r.empty() ? "-" : r;
 }
 
-/// Calibrates on `engine` at the operating point of `o` and designs the supervised cascade, with
-/// the supervisor's `calibration` (experiment_supervisor(engine) if none); nullopt (with the
-/// reason on stderr) if any step fails.
-inline std::optional<Supervised> design_experiment_controller(const plant::MeanValueEngine& engine, const sim::BoostStepOptions& o,
-                                                             const char* program,
-                                                             const std::optional<SupervisorOptions>& calibration = std::nullopt) {
+/// The cascade designed on the engine, with the calibration its supervisor is designed from.
+struct ExperimentCascade {
+  sim::BoostCalibration calibration;
+  SupervisedThesis controller;
+};
+
+/// Calibrates on `engine` at the operating point of `o` and designs the cascade; nullopt (with
+/// the reason on stderr) if any step fails.
+inline std::optional<ExperimentCascade> design_experiment_cascade(const plant::MeanValueEngine& engine, const sim::BoostStepOptions& o,
+                                                                 const char* program) {
   sim::BoostCalibrationOptions co;
   co.identification_rpm = o.engine_speed_rpm;
   co.identification_load = o.air_per_rev;
@@ -91,13 +95,26 @@ inline std::optional<Supervised> design_experiment_controller(const plant::MeanV
     std::fprintf(stderr, "%s: %s\n", program, cascade.error().message.c_str());
     return std::nullopt;
   }
-  auto supervised = design_supervised_boost_controller<Supervised>(cascade->controller, cal->map, cal->models(),
-                                                                   calibration ? *calibration : experiment_supervisor(engine));
+  return ExperimentCascade{std::move(*cal), cascade->controller};
+}
+
+/// The supervisor with calibration `so` around the designed cascade; nullopt (with the reason
+/// on stderr) if the calibration is refused.
+inline std::optional<Supervised> supervise(const ExperimentCascade& c, const SupervisorOptions& so, const char* program) {
+  auto supervised = design_supervised_boost_controller<Supervised>(c.controller, c.calibration.map, c.calibration.models(), so);
   if (!supervised) {
     std::fprintf(stderr, "%s: %s\n", program, supervised.error().message.c_str());
     return std::nullopt;
   }
   return *supervised;
+}
+
+/// Both, with the experiments' supervisor calibration (experiment_supervisor).
+inline std::optional<Supervised> design_experiment_controller(const plant::MeanValueEngine& engine, const sim::BoostStepOptions& o,
+                                                             const char* program) {
+  const auto cascade = design_experiment_cascade(engine, o, program);
+  if (!cascade) return std::nullopt;
+  return supervise(*cascade, experiment_supervisor(engine), program);
 }
 
 }  // namespace spool::examples
