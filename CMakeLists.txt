@@ -43,6 +43,19 @@ install(FILES
 install(FILES LICENSE DESTINATION "${CMAKE_INSTALL_DATADIR}/doc/spool")
 
 # ---- everything below is for working on spool itself --------------------------
+# The project's programs compile the design-time functions once per program instead of once
+# in every translation unit that designs something: each unit is built with SPOOL_EXTERN_DESIGN
+# and this one unit instantiates them (spool/detail/design_instance.hpp; docs/building.md,
+# "Compile time"). The tests compile the same unit with their own options.
+set(SPOOL_COMPILED_DESIGN_SOURCE ${PROJECT_BINARY_DIR}/spool_compiled_design.cpp)
+file(CONFIGURE OUTPUT ${SPOOL_COMPILED_DESIGN_SOURCE}
+  CONTENT "#define SPOOL_INSTANTIATE_DESIGN\n#include \"spool/compiled_design.hpp\"\n")
+if(SPOOL_BUILD_EXAMPLES OR SPOOL_BUILD_BENCHMARKS)
+  add_library(spool_compiled_design STATIC ${SPOOL_COMPILED_DESIGN_SOURCE})
+  target_link_libraries(spool_compiled_design PUBLIC spool::spool)
+  target_compile_definitions(spool_compiled_design PUBLIC SPOOL_EXTERN_DESIGN)
+  spool_warnings(spool_compiled_design)
+endif()
 if(SPOOL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

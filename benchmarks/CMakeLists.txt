@@ -9,7 +9,7 @@ add_executable(spool_benchmarks
   engine_bench.cpp
   cascade_bench.cpp
 )
-target_link_libraries(spool_benchmarks PRIVATE spool::spool benchmark::benchmark_main)
+target_link_libraries(spool_benchmarks PRIVATE spool::spool spool_compiled_design benchmark::benchmark_main)
 target_include_directories(spool_benchmarks PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 spool_warnings(spool_benchmarks)
 
@@ -33,6 +33,10 @@ target_link_libraries(spool_c_reference PUBLIC ${SPOOL_LIBM})
 # The cases' program, built twice: spool_icount, whose step loops callgrind counts, and
 # spool_step_timing (SPOOL_STEP_TIMING), which times the same cases step by step
 # (median, 99.99th percentile and maximum: wall-clock figures for docs/performance.md, never a gate).
+# spool_icount stays header-only (no spool_compiled_design): with the design functions compiled
+# elsewhere, g++ inlines differently in the cases' units, and 11 simple cases counted 1 to 3
+# instructions more; the gated figures are those of a plain header-only build. The timing
+# program, whose figures are wall clock and never gated, links them compiled once.
 find_path(VALGRIND_INCLUDE_DIR valgrind/callgrind.h REQUIRED)
 function(spool_cases_program target)
   add_executable(${target} icount/icount_main.cpp icount/engine_case.cpp icount/closed_loop_case.cpp
@@ -46,6 +50,7 @@ function(spool_cases_program target)
 endfunction()
 spool_cases_program(spool_icount)
 spool_cases_program(spool_step_timing SPOOL_STEP_TIMING)
+target_link_libraries(spool_step_timing PRIVATE spool_compiled_design)
 add_custom_target(step_timing
   COMMAND spool_step_timing --out ${CMAKE_CURRENT_BINARY_DIR}/step_timing.json
   DEPENDS spool_step_timing

@@ -1,6 +1,6 @@
 function(spool_example name)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE spool::spool)
+  target_link_libraries(${name} PRIVATE spool::spool spool_compiled_design)
   spool_warnings(${name})
 endfunction()
 

@@ -3,6 +3,7 @@ include(Catch)
 
 # ---- unit tests ------------------------------------------------------------------
 add_executable(spool_tests
+  ${SPOOL_COMPILED_DESIGN_SOURCE}  # first: the longest unit, started early
   support/catch_main.cpp
   support/allocation_guard.cpp
   reference/linear_core_reference.cpp
@@ -49,6 +50,8 @@ target_include_directories(spool_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spool_tests PRIVATE spool::spool Catch2::Catch2)
 # The bundled compressor and turbine maps, read by the map-reader tests from the source tree.
 target_compile_definitions(spool_tests PRIVATE SPOOL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+# The design functions compiled once, in the unit above (with the tests' own options).
+target_compile_definitions(spool_tests PRIVATE SPOOL_EXTERN_DESIGN)
 # Every test translation unit sees Eigen's allocation check routed to the guard.
 target_compile_options(spool_tests PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/support/eigen_config.hpp)
 spool_warnings(spool_tests)

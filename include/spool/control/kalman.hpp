@@ -20,6 +20,7 @@
 
 #include "spool/expected.hpp"
 #include "spool/linalg/riccati.hpp"
+#include "spool/detail/design_instance.hpp"
 
 namespace spool {
 
@@ -32,7 +33,7 @@ struct KalmanGains {
 };
 
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-[[nodiscard]] inline Expected<KalmanGains> dlqe(const Eigen::MatrixXd& F, const Eigen::MatrixXd& Gw,
+[[nodiscard]] Expected<KalmanGains> dlqe(const Eigen::MatrixXd& F, const Eigen::MatrixXd& Gw,
                                                 const Eigen::MatrixXd& H, const Eigen::MatrixXd& Qn,
                                                 const Eigen::MatrixXd& Rn) {
   const auto n = F.rows();
@@ -65,4 +66,9 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
   return KalmanGains{std::move(M), std::move(L), P, std::move(Z), std::move(poles)};
 }
 
+}  // namespace spool
+
+// compiled once where SPOOL_INSTANTIATE_DESIGN is defined: spool/detail/design_instance.hpp
+namespace spool {
+SPOOL_DESIGN_INSTANCE(Expected<KalmanGains> dlqe<0>(const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&))
 }  // namespace spool

@@ -16,6 +16,7 @@
 
 #include "spool/expected.hpp"
 #include "spool/linalg/riccati.hpp"
+#include "spool/detail/design_instance.hpp"
 
 namespace spool {
 
@@ -26,7 +27,7 @@ struct LqrResult {
 };
 
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-[[nodiscard]] inline Expected<LqrResult> lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+[[nodiscard]] Expected<LqrResult> lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                              const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R) {
   auto ric = care(A, B, Q, R);
   if (!ric) return ric.error();
@@ -36,7 +37,7 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
 }
 
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-[[nodiscard]] inline Expected<LqrResult> dlqr(const Eigen::MatrixXd& F, const Eigen::MatrixXd& G,
+[[nodiscard]] Expected<LqrResult> dlqr(const Eigen::MatrixXd& F, const Eigen::MatrixXd& G,
                                               const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R) {
   auto ric = dare(F, G, Q, R);
   if (!ric) return ric.error();
@@ -48,7 +49,7 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
 
 namespace detail {
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-inline Expected<Eigen::MatrixXd> static_gain_inverse(const Eigen::MatrixXd& M, const Eigen::MatrixXd& B,
+Expected<Eigen::MatrixXd> static_gain_inverse(const Eigen::MatrixXd& M, const Eigen::MatrixXd& B,
                                                      const Eigen::MatrixXd& C, const char* fn) {
   Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
   if (!lu.isInvertible())
@@ -60,7 +61,7 @@ inline Expected<Eigen::MatrixXd> static_gain_inverse(const Eigen::MatrixXd& M, c
   return Eigen::MatrixXd(lu_dc.inverse());
 }
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-inline std::optional<Error> check_gain_sizes(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+std::optional<Error> check_gain_sizes(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                              const Eigen::MatrixXd& C, const Eigen::MatrixXd& K, const char* fn) {
   const auto n = A.rows();
   if (A.cols() != n) return make_error(Errc::size_mismatch, std::string(fn) + ": A is not square");
@@ -77,7 +78,7 @@ inline std::optional<Error> check_gain_sizes(const Eigen::MatrixXd& A, const Eig
 
 /// l0 for u = -K x + l0 r in continuous time (4.54): unit static gain from r to y = C x.
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-[[nodiscard]] inline Expected<Eigen::MatrixXd> reference_gain(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+[[nodiscard]] Expected<Eigen::MatrixXd> reference_gain(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                                               const Eigen::MatrixXd& C, const Eigen::MatrixXd& K) {
   if (auto e = detail::check_gain_sizes(A, B, C, K, "reference_gain")) return *e;
   return detail::static_gain_inverse(B * K - A, B, C, "reference_gain");
@@ -85,11 +86,21 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
 
 /// l0 for u = -K x + l0 r in discrete time: unit static gain from r to y = H x.
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-[[nodiscard]] inline Expected<Eigen::MatrixXd> dreference_gain(const Eigen::MatrixXd& F, const Eigen::MatrixXd& G,
+[[nodiscard]] Expected<Eigen::MatrixXd> dreference_gain(const Eigen::MatrixXd& F, const Eigen::MatrixXd& G,
                                                                const Eigen::MatrixXd& H, const Eigen::MatrixXd& K) {
   if (auto e = detail::check_gain_sizes(F, G, H, K, "dreference_gain")) return *e;
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(F.rows(), F.rows());
   return detail::static_gain_inverse(I - F + G * K, G, H, "dreference_gain");
 }
 
+}  // namespace spool
+
+// compiled once where SPOOL_INSTANTIATE_DESIGN is defined: spool/detail/design_instance.hpp
+namespace spool {
+SPOOL_DESIGN_INSTANCE(Expected<LqrResult> lqr<0>(const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&))
+SPOOL_DESIGN_INSTANCE(Expected<LqrResult> dlqr<0>(const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&))
+SPOOL_DESIGN_INSTANCE(Expected<Eigen::MatrixXd> detail::static_gain_inverse<0>(const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&, const char*))
+SPOOL_DESIGN_INSTANCE(std::optional<Error> detail::check_gain_sizes<0>(const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&, const char*))
+SPOOL_DESIGN_INSTANCE(Expected<Eigen::MatrixXd> reference_gain<0>(const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&))
+SPOOL_DESIGN_INSTANCE(Expected<Eigen::MatrixXd> dreference_gain<0>(const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&))
 }  // namespace spool

@@ -30,6 +30,7 @@
 #include "spool/linalg/zoh.hpp"
 #include "spool/turbo/detail/least_squares.hpp"
 #include "spool/units.hpp"
+#include "spool/detail/design_instance.hpp"
 
 namespace spool {
 
@@ -158,7 +159,7 @@ Expected<Identified<Model>> search_delays(const std::vector<double>& y, int max_
 
 /// K e^(-sL) / (T s + 1) from input u and output y sampled every Ts, delays 0..max_delay samples.
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-[[nodiscard]] inline Expected<Identified<FirstOrderPlusDelay>> identify_first_order(const std::vector<double>& u,
+[[nodiscard]] Expected<Identified<FirstOrderPlusDelay>> identify_first_order(const std::vector<double>& u,
                                                                                    const std::vector<double>& y,
                                                                                    units::Time<double> sample_time,
                                                                                    int max_delay = 20) {
@@ -192,7 +193,7 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
 
 /// A step response: y sampled every Ts, the input stepping by `step` at sample `step_index`.
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-[[nodiscard]] inline Expected<Identified<FirstOrderPlusDelay>> identify_step_response(const std::vector<double>& y,
+[[nodiscard]] Expected<Identified<FirstOrderPlusDelay>> identify_step_response(const std::vector<double>& y,
                                                                                      units::Time<double> sample_time,
                                                                                      std::size_t step_index, double step,
                                                                                      int max_delay = 20) {
@@ -205,7 +206,7 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
 
 /// K / ((1 + T1 s)(1 + T2 s)) (5.3), from input u and output y, delays 0..max_delay samples.
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-[[nodiscard]] inline Expected<Identified<TwoTimeConstants>> identify_two_time_constants(const std::vector<double>& u,
+[[nodiscard]] Expected<Identified<TwoTimeConstants>> identify_two_time_constants(const std::vector<double>& u,
                                                                                        const std::vector<double>& y,
                                                                                        units::Time<double> sample_time,
                                                                                        int max_delay = 0) {
@@ -260,7 +261,7 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
 
 /// The integrating motor (3.38) from PWM input u (duty minus idle) and position y, e.g. square pulses.
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-[[nodiscard]] inline Expected<Identified<IntegratingMotor>> identify_integrating_motor(const std::vector<double>& u,
+[[nodiscard]] Expected<Identified<IntegratingMotor>> identify_integrating_motor(const std::vector<double>& u,
                                                                                      const std::vector<double>& y,
                                                                                      units::Time<double> sample_time,
                                                                                      int max_delay = 10) {
@@ -288,7 +289,7 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
 
 /// Simulates an identified motor on new data (cross-validation) and returns the fit (3.39).
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-[[nodiscard]] inline Expected<double> validate_integrating_motor(const IntegratingMotor& m, const std::vector<double>& u,
+[[nodiscard]] Expected<double> validate_integrating_motor(const IntegratingMotor& m, const std::vector<double>& u,
                                                                  const std::vector<double>& y, units::Time<double> sample_time) {
   const double ts = sample_time.value();
   if (auto e = detail::check_io(u, y, ts, 0, "validate_integrating_motor")) return *e;
@@ -306,7 +307,7 @@ struct BoostDynamics {
 };
 
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-[[nodiscard]] inline Expected<BoostDynamics> identify_boost_dynamics(const std::vector<double>& wastegate_position,
+[[nodiscard]] Expected<BoostDynamics> identify_boost_dynamics(const std::vector<double>& wastegate_position,
                                                                      const std::vector<double>& turbo_speed,
                                                                      const std::vector<double>& boost_pressure,
                                                                      units::Time<double> sample_time, int max_delay = 10) {
@@ -319,4 +320,14 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
   return BoostDynamics{std::move(*speed), std::move(*boost), std::move(*total)};
 }
 
+}  // namespace spool
+
+// compiled once where SPOOL_INSTANTIATE_DESIGN is defined: spool/detail/design_instance.hpp
+namespace spool {
+SPOOL_DESIGN_INSTANCE(Expected<Identified<FirstOrderPlusDelay>> identify_first_order<0>(const std::vector<double>&, const std::vector<double>&, units::Time<double>, int))
+SPOOL_DESIGN_INSTANCE(Expected<Identified<FirstOrderPlusDelay>> identify_step_response<0>(const std::vector<double>&, units::Time<double>, std::size_t, double, int))
+SPOOL_DESIGN_INSTANCE(Expected<Identified<TwoTimeConstants>> identify_two_time_constants<0>(const std::vector<double>&, const std::vector<double>&, units::Time<double>, int))
+SPOOL_DESIGN_INSTANCE(Expected<Identified<IntegratingMotor>> identify_integrating_motor<0>(const std::vector<double>&, const std::vector<double>&, units::Time<double>, int))
+SPOOL_DESIGN_INSTANCE(Expected<double> validate_integrating_motor<0>(const IntegratingMotor&, const std::vector<double>&, const std::vector<double>&, units::Time<double>))
+SPOOL_DESIGN_INSTANCE(Expected<BoostDynamics> identify_boost_dynamics<0>(const std::vector<double>&, const std::vector<double>&, const std::vector<double>&, units::Time<double>, int))
 }  // namespace spool

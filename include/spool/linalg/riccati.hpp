@@ -30,6 +30,7 @@
 
 #include "spool/expected.hpp"
 #include "spool/linalg/detail/checks.hpp"
+#include "spool/detail/design_instance.hpp"
 
 namespace spool {
 
@@ -47,7 +48,7 @@ struct RiccatiOptions {
 namespace detail {
 
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-inline std::optional<Error> check_riccati(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+std::optional<Error> check_riccati(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
                                           const Eigen::MatrixXd& R, const char* fn, TimeDomain domain) {
   const auto n = A.rows();
   if (A.cols() != n) return make_error(Errc::size_mismatch, std::string(fn) + ": A is " + dims(A) + ", not square");
@@ -71,7 +72,7 @@ inline std::optional<Error> check_riccati(const Eigen::MatrixXd& A, const Eigen:
 }
 
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-inline double care_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, const Eigen::MatrixXd& Q,
+double care_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, const Eigen::MatrixXd& Q,
                             const Eigen::MatrixXd& X) {
   const Eigen::MatrixXd AtX = A.transpose() * X, XA = X * A, XGX = X * G * X;
   const double scale = Q.norm() + AtX.norm() + XA.norm() + XGX.norm();
@@ -80,7 +81,7 @@ inline double care_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, 
 
 /// Solves A^T X + X A = -C for X by the Kronecker form: small systems only (design time).
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-inline Eigen::MatrixXd lyapunov_kronecker(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C) {
+Eigen::MatrixXd lyapunov_kronecker(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C) {
   const auto n = A.rows();
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
   Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n * n, n * n);
@@ -97,7 +98,7 @@ inline Eigen::MatrixXd lyapunov_kronecker(const Eigen::MatrixXd& A, const Eigen:
 }
 
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-inline double dare_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+double dare_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
                             const Eigen::MatrixXd& R, const Eigen::MatrixXd& X) {
   const Eigen::MatrixXd AtXA = A.transpose() * X * A;
   const Eigen::MatrixXd AtXB = A.transpose() * X * B;
@@ -111,7 +112,7 @@ inline double dare_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, 
 
 /// The continuous algebraic Riccati equation (4.53) with weights Q (n x n) and R (m x m).
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-[[nodiscard]] inline Expected<RiccatiSolution> care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+[[nodiscard]] Expected<RiccatiSolution> care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                                     const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
                                                     const RiccatiOptions& opt = {}) {
   if (auto e = detail::check_riccati(A, B, Q, R, "care", detail::TimeDomain::continuous)) return *e;
@@ -163,7 +164,7 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
 
 /// The discrete algebraic Riccati equation with weights Q (n x n) and R (m x m).
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-[[nodiscard]] inline Expected<RiccatiSolution> dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+[[nodiscard]] Expected<RiccatiSolution> dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                                     const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
                                                     const RiccatiOptions& opt = {}) {
   if (auto e = detail::check_riccati(A, B, Q, R, "dare", detail::TimeDomain::discrete)) return *e;
@@ -194,4 +195,14 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
   return RiccatiSolution{Hk, k, detail::dare_residual(A, B, Q, R, Hk)};
 }
 
+}  // namespace spool
+
+// compiled once where SPOOL_INSTANTIATE_DESIGN is defined: spool/detail/design_instance.hpp
+namespace spool {
+SPOOL_DESIGN_INSTANCE(std::optional<Error> detail::check_riccati<0>(const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&, const char*, detail::TimeDomain))
+SPOOL_DESIGN_INSTANCE(double detail::care_residual<0>(const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&))
+SPOOL_DESIGN_INSTANCE(Eigen::MatrixXd detail::lyapunov_kronecker<0>(const Eigen::MatrixXd&, const Eigen::MatrixXd&))
+SPOOL_DESIGN_INSTANCE(double detail::dare_residual<0>(const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&))
+SPOOL_DESIGN_INSTANCE(Expected<RiccatiSolution> care<0>(const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&, const RiccatiOptions&))
+SPOOL_DESIGN_INSTANCE(Expected<RiccatiSolution> dare<0>(const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&, const RiccatiOptions&))
 }  // namespace spool

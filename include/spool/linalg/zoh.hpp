@@ -24,6 +24,7 @@
 #include "spool/expected.hpp"
 #include "spool/linalg/detail/checks.hpp"
 #include "spool/units.hpp"
+#include "spool/detail/design_instance.hpp"
 
 namespace spool {
 
@@ -69,7 +70,7 @@ struct ZohResult {
 };
 
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-[[nodiscard]] inline Expected<ZohResult> zoh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+[[nodiscard]] Expected<ZohResult> zoh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                              units::Time<double> sample_time) {
   const double ts = sample_time.value();
   if (auto e = detail::check_sample_time(ts, "zoh")) return *e;
@@ -90,7 +91,7 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
 
 /// c2d(sys, Ts, 'zoh'): the whole model, with C and D carried over.
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-[[nodiscard]] inline Expected<DiscreteModel> c2d(const ContinuousModel& sys, units::Time<double> sample_time) {
+[[nodiscard]] Expected<DiscreteModel> c2d(const ContinuousModel& sys, units::Time<double> sample_time) {
   if (auto e = detail::check_model(sys, "c2d")) return *e;
   auto fg = zoh(sys.A, sys.B, sample_time);
   if (!fg) return fg.error();
@@ -100,7 +101,7 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
 /// Van Loan's method: the discrete process-noise covariance Qd for x' = A x + w,
 /// E[w(t) w(s)^T] = Qc delta(t - s), sampled at Ts. Qc must be symmetric positive semidefinite.
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-[[nodiscard]] inline Expected<Eigen::MatrixXd> discretise_process_noise(const Eigen::MatrixXd& A,
+[[nodiscard]] Expected<Eigen::MatrixXd> discretise_process_noise(const Eigen::MatrixXd& A,
                                                                        const Eigen::MatrixXd& Qc,
                                                                        units::Time<double> sample_time) {
   const double ts = sample_time.value();
@@ -125,4 +126,11 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
   return detail::symmetrised(Qd);
 }
 
+}  // namespace spool
+
+// compiled once where SPOOL_INSTANTIATE_DESIGN is defined: spool/detail/design_instance.hpp
+namespace spool {
+SPOOL_DESIGN_INSTANCE(Expected<ZohResult> zoh<0>(const Eigen::MatrixXd&, const Eigen::MatrixXd&, units::Time<double>))
+SPOOL_DESIGN_INSTANCE(Expected<DiscreteModel> c2d<0>(const ContinuousModel&, units::Time<double>))
+SPOOL_DESIGN_INSTANCE(Expected<Eigen::MatrixXd> discretise_process_noise<0>(const Eigen::MatrixXd&, const Eigen::MatrixXd&, units::Time<double>))
 }  // namespace spool

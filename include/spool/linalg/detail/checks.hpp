@@ -9,6 +9,7 @@
 #include <string>
 
 #include "spool/expected.hpp"
+#include "spool/detail/design_instance.hpp"
 
 namespace spool::detail {
 
@@ -41,14 +42,14 @@ inline bool is_symmetric(const MatrixXd& m) { return (m - m.transpose()).norm() 
 
 /// Smallest eigenvalue of the symmetric part of a symmetric matrix.
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-inline double min_eigenvalue(const MatrixXd& m) {
+double min_eigenvalue(const MatrixXd& m) {
   if (m.size() == 0) return 0.0;
   Eigen::SelfAdjointEigenSolver<MatrixXd> es(symmetrised(m), Eigen::EigenvaluesOnly);
   return es.eigenvalues().minCoeff();
 }
 
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-inline std::optional<Error> check_positive_definite(const MatrixXd& m, const char* fn, const char* name) {
+std::optional<Error> check_positive_definite(const MatrixXd& m, const char* fn, const char* name) {
   if (!is_symmetric(m)) return make_error(Errc::not_positive_definite, std::string(fn) + ": " + name + " is not symmetric");
   if (!(min_eigenvalue(m) > scaled_tolerance(m)))
     return make_error(Errc::not_positive_definite, std::string(fn) + ": " + name + " is not positive definite");
@@ -56,7 +57,7 @@ inline std::optional<Error> check_positive_definite(const MatrixXd& m, const cha
 }
 
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-inline std::optional<Error> check_positive_semidefinite(const MatrixXd& m, const char* fn, const char* name) {
+std::optional<Error> check_positive_semidefinite(const MatrixXd& m, const char* fn, const char* name) {
   if (!is_symmetric(m))
     return make_error(Errc::not_positive_semidefinite, std::string(fn) + ": " + name + " is not symmetric");
   if (min_eigenvalue(m) < -scaled_tolerance(m))
@@ -72,7 +73,7 @@ enum class TimeDomain { continuous, discrete };
 /// (A^T, C^T). The two blocks are scaled by their own norms, so the verdict does not depend
 /// on the units of B (or of a weight passed as B).
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-inline bool pbh_stabilisable(const MatrixXd& A, const MatrixXd& B, TimeDomain domain) {
+bool pbh_stabilisable(const MatrixXd& A, const MatrixXd& B, TimeDomain domain) {
   const Eigen::Index n = A.rows();
   if (n == 0) return true;
   Eigen::EigenSolver<MatrixXd> es(A, false);
@@ -96,3 +97,11 @@ inline bool pbh_stabilisable(const MatrixXd& A, const MatrixXd& B, TimeDomain do
 }
 
 }  // namespace spool::detail
+
+// compiled once where SPOOL_INSTANTIATE_DESIGN is defined: spool/detail/design_instance.hpp
+namespace spool {
+SPOOL_DESIGN_INSTANCE(double detail::min_eigenvalue<0>(const Eigen::MatrixXd&))
+SPOOL_DESIGN_INSTANCE(std::optional<Error> detail::check_positive_definite<0>(const Eigen::MatrixXd&, const char*, const char*))
+SPOOL_DESIGN_INSTANCE(std::optional<Error> detail::check_positive_semidefinite<0>(const Eigen::MatrixXd&, const char*, const char*))
+SPOOL_DESIGN_INSTANCE(bool detail::pbh_stabilisable<0>(const Eigen::MatrixXd&, const Eigen::MatrixXd&, detail::TimeDomain))
+}  // namespace spool

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "spool/expected.hpp"
+#include "spool/detail/design_instance.hpp"
 
 namespace spool::detail {
 
@@ -45,7 +46,7 @@ struct LmOptions {
 
 /// Minimises sum r(x)^2 from x0. Returns the parameters, or not_converged / not_finite.
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-[[nodiscard]] inline Expected<Eigen::VectorXd> levenberg_marquardt(const Residuals& f, Eigen::VectorXd x0, int n_values,
+[[nodiscard]] Expected<Eigen::VectorXd> levenberg_marquardt(const Residuals& f, Eigen::VectorXd x0, int n_values,
                                                                    const char* what, const LmOptions& o = {}) {
   if (n_values < x0.size())
     return make_error(Errc::invalid_argument, std::string(what) + ": fewer data points (" + std::to_string(n_values) +
@@ -97,7 +98,7 @@ struct PowerLaw {
 };
 
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
-[[nodiscard]] inline Expected<PowerLaw> fit_power_law(const std::vector<double>& x, const std::vector<double>& y,
+[[nodiscard]] Expected<PowerLaw> fit_power_law(const std::vector<double>& x, const std::vector<double>& y,
                                                       const char* what, bool with_offset = true) {
   const auto n = static_cast<Eigen::Index>(x.size());
   if (n < (with_offset ? 3 : 2))
@@ -139,3 +140,9 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
 }
 
 }  // namespace spool::detail
+
+// compiled once where SPOOL_INSTANTIATE_DESIGN is defined: spool/detail/design_instance.hpp
+namespace spool {
+SPOOL_DESIGN_INSTANCE(Expected<Eigen::VectorXd> detail::levenberg_marquardt<0>(const detail::Residuals&, Eigen::VectorXd, int, const char*, const detail::LmOptions&))
+SPOOL_DESIGN_INSTANCE(Expected<detail::PowerLaw> detail::fit_power_law<0>(const std::vector<double>&, const std::vector<double>&, const char*, bool))
+}  // namespace spool
