@@ -50,6 +50,8 @@ install(FILES LICENSE DESTINATION "${CMAKE_INSTALL_DATADIR}/doc/spool")
 set(SPOOL_COMPILED_DESIGN_SOURCE ${PROJECT_BINARY_DIR}/spool_compiled_design.cpp)
 file(CONFIGURE OUTPUT ${SPOOL_COMPILED_DESIGN_SOURCE}
   CONTENT "#define SPOOL_INSTANTIATE_DESIGN\n#include \"spool/compiled_design.hpp\"\n")
+# a unity build must not merge it with units that included spool headers before it
+set_source_files_properties(${SPOOL_COMPILED_DESIGN_SOURCE} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 if(SPOOL_BUILD_EXAMPLES OR SPOOL_BUILD_BENCHMARKS)
   add_library(spool_compiled_design STATIC ${SPOOL_COMPILED_DESIGN_SOURCE})
   target_link_libraries(spool_compiled_design PUBLIC spool::spool)

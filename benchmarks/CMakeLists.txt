@@ -33,10 +33,10 @@ target_link_libraries(spool_c_reference PUBLIC ${SPOOL_LIBM})
 # The cases' program, built twice: spool_icount, whose step loops callgrind counts, and
 # spool_step_timing (SPOOL_STEP_TIMING), which times the same cases step by step
 # (median, 99.99th percentile and maximum: wall-clock figures for docs/performance.md, never a gate).
-# spool_icount stays header-only (no spool_compiled_design): with the design functions compiled
+# Both stay header-only (no spool_compiled_design): with the design functions compiled
 # elsewhere, g++ inlines differently in the cases' units, and 11 simple cases counted 1 to 3
-# instructions more; the gated figures are those of a plain header-only build. The timing
-# program, whose figures are wall clock and never gated, links them compiled once.
+# instructions more. The gated figures are those of a plain header-only build, and the timing
+# program times the code that is counted.
 find_path(VALGRIND_INCLUDE_DIR valgrind/callgrind.h REQUIRED)
 function(spool_cases_program target)
   add_executable(${target} icount/icount_main.cpp icount/engine_case.cpp icount/closed_loop_case.cpp
@@ -50,7 +50,6 @@ function(spool_cases_program target)
 endfunction()
 spool_cases_program(spool_icount)
 spool_cases_program(spool_step_timing SPOOL_STEP_TIMING)
-target_link_libraries(spool_step_timing PRIVATE spool_compiled_design)
 add_custom_target(step_timing
   COMMAND spool_step_timing --out ${CMAKE_CURRENT_BINARY_DIR}/step_timing.json
   DEPENDS spool_step_timing

@@ -52,6 +52,7 @@ target_link_libraries(spool_tests PRIVATE spool::spool Catch2::Catch2)
 target_compile_definitions(spool_tests PRIVATE SPOOL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 # The design functions compiled once, in the unit above (with the tests' own options).
 target_compile_definitions(spool_tests PRIVATE SPOOL_EXTERN_DESIGN)
+set_source_files_properties(${SPOOL_COMPILED_DESIGN_SOURCE} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # Every test translation unit sees Eigen's allocation check routed to the guard.
 target_compile_options(spool_tests PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/support/eigen_config.hpp)
 spool_warnings(spool_tests)

@@ -34,8 +34,8 @@ struct KalmanGains {
 
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] Expected<KalmanGains> dlqe(const Eigen::MatrixXd& F, const Eigen::MatrixXd& Gw,
-                                                const Eigen::MatrixXd& H, const Eigen::MatrixXd& Qn,
-                                                const Eigen::MatrixXd& Rn) {
+                                         const Eigen::MatrixXd& H, const Eigen::MatrixXd& Qn,
+                                         const Eigen::MatrixXd& Rn) {
   const auto n = F.rows();
   if (F.cols() != n || n == 0) return make_error(Errc::size_mismatch, "dlqe: F is " + detail::dims(F) + ", not square");
   if (Gw.rows() != n) return make_error(Errc::size_mismatch, "dlqe: Gw has " + std::to_string(Gw.rows()) + " rows, F has " + std::to_string(n));

@@ -28,7 +28,7 @@ struct LqrResult {
 
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] Expected<LqrResult> lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                                             const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R) {
+                                      const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R) {
   auto ric = care(A, B, Q, R);
   if (!ric) return ric.error();
   Eigen::MatrixXd K = R.ldlt().solve(B.transpose() * ric->X);
@@ -38,7 +38,7 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
 
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] Expected<LqrResult> dlqr(const Eigen::MatrixXd& F, const Eigen::MatrixXd& G,
-                                              const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R) {
+                                       const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R) {
   auto ric = dare(F, G, Q, R);
   if (!ric) return ric.error();
   const Eigen::MatrixXd& X = ric->X;
@@ -50,7 +50,7 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
 namespace detail {
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 Expected<Eigen::MatrixXd> static_gain_inverse(const Eigen::MatrixXd& M, const Eigen::MatrixXd& B,
-                                                     const Eigen::MatrixXd& C, const char* fn) {
+                                              const Eigen::MatrixXd& C, const char* fn) {
   Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
   if (!lu.isInvertible())
     return make_error(Errc::singular, std::string(fn) + ": the closed loop has a pole at steady state (integrator)");
@@ -62,7 +62,7 @@ Expected<Eigen::MatrixXd> static_gain_inverse(const Eigen::MatrixXd& M, const Ei
 }
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 std::optional<Error> check_gain_sizes(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                                             const Eigen::MatrixXd& C, const Eigen::MatrixXd& K, const char* fn) {
+                                      const Eigen::MatrixXd& C, const Eigen::MatrixXd& K, const char* fn) {
   const auto n = A.rows();
   if (A.cols() != n) return make_error(Errc::size_mismatch, std::string(fn) + ": A is not square");
   if (auto e = check_size(B, n, B.cols(), fn, "B")) return e;
@@ -79,7 +79,7 @@ std::optional<Error> check_gain_sizes(const Eigen::MatrixXd& A, const Eigen::Mat
 /// l0 for u = -K x + l0 r in continuous time (4.54): unit static gain from r to y = C x.
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] Expected<Eigen::MatrixXd> reference_gain(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                                                              const Eigen::MatrixXd& C, const Eigen::MatrixXd& K) {
+                                                       const Eigen::MatrixXd& C, const Eigen::MatrixXd& K) {
   if (auto e = detail::check_gain_sizes(A, B, C, K, "reference_gain")) return *e;
   return detail::static_gain_inverse(B * K - A, B, C, "reference_gain");
 }
@@ -87,7 +87,7 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
 /// l0 for u = -K x + l0 r in discrete time: unit static gain from r to y = H x.
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] Expected<Eigen::MatrixXd> dreference_gain(const Eigen::MatrixXd& F, const Eigen::MatrixXd& G,
-                                                               const Eigen::MatrixXd& H, const Eigen::MatrixXd& K) {
+                                                        const Eigen::MatrixXd& H, const Eigen::MatrixXd& K) {
   if (auto e = detail::check_gain_sizes(F, G, H, K, "dreference_gain")) return *e;
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(F.rows(), F.rows());
   return detail::static_gain_inverse(I - F + G * K, G, H, "dreference_gain");

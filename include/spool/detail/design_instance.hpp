@@ -13,6 +13,7 @@
 
 #if defined(SPOOL_INSTANTIATE_DESIGN)
 #define SPOOL_DESIGN_INSTANCE(...) template __VA_ARGS__;
+#define SPOOL_DESIGN_INSTANTIATING 1  // checked by spool/compiled_design.hpp
 #elif defined(SPOOL_EXTERN_DESIGN)
 #define SPOOL_DESIGN_INSTANCE(...) extern template __VA_ARGS__;
 #else

@@ -160,9 +160,9 @@ Expected<Identified<Model>> search_delays(const std::vector<double>& y, int max_
 /// K e^(-sL) / (T s + 1) from input u and output y sampled every Ts, delays 0..max_delay samples.
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] Expected<Identified<FirstOrderPlusDelay>> identify_first_order(const std::vector<double>& u,
-                                                                                   const std::vector<double>& y,
-                                                                                   units::Time<double> sample_time,
-                                                                                   int max_delay = 20) {
+                                                                             const std::vector<double>& y,
+                                                                             units::Time<double> sample_time,
+                                                                             int max_delay = 20) {
   const double ts = sample_time.value();
   if (auto e = detail::check_io(u, y, ts, max_delay, "identify_first_order")) return *e;
   const std::size_t n = y.size();
@@ -194,9 +194,9 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
 /// A step response: y sampled every Ts, the input stepping by `step` at sample `step_index`.
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] Expected<Identified<FirstOrderPlusDelay>> identify_step_response(const std::vector<double>& y,
-                                                                                     units::Time<double> sample_time,
-                                                                                     std::size_t step_index, double step,
-                                                                                     int max_delay = 20) {
+                                                                               units::Time<double> sample_time,
+                                                                               std::size_t step_index, double step,
+                                                                               int max_delay = 20) {
   if (step_index >= y.size() || !(std::abs(step) > 0) || !std::isfinite(step))
     return make_error(Errc::invalid_argument, "identify_step_response: the step must be non-zero and inside the record");
   std::vector<double> u(y.size(), 0.0);
@@ -207,9 +207,9 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
 /// K / ((1 + T1 s)(1 + T2 s)) (5.3), from input u and output y, delays 0..max_delay samples.
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] Expected<Identified<TwoTimeConstants>> identify_two_time_constants(const std::vector<double>& u,
-                                                                                       const std::vector<double>& y,
-                                                                                       units::Time<double> sample_time,
-                                                                                       int max_delay = 0) {
+                                                                                 const std::vector<double>& y,
+                                                                                 units::Time<double> sample_time,
+                                                                                 int max_delay = 0) {
   const double ts = sample_time.value();
   if (auto e = detail::check_io(u, y, ts, max_delay, "identify_two_time_constants")) return *e;
   auto first = identify_first_order(u, y, sample_time, max_delay);
@@ -262,9 +262,9 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
 /// The integrating motor (3.38) from PWM input u (duty minus idle) and position y, e.g. square pulses.
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] Expected<Identified<IntegratingMotor>> identify_integrating_motor(const std::vector<double>& u,
-                                                                                     const std::vector<double>& y,
-                                                                                     units::Time<double> sample_time,
-                                                                                     int max_delay = 10) {
+                                                                                const std::vector<double>& y,
+                                                                                units::Time<double> sample_time,
+                                                                                int max_delay = 10) {
   const double ts = sample_time.value();
   if (auto e = detail::check_io(u, y, ts, max_delay, "identify_integrating_motor")) return *e;
   const std::size_t n = y.size();
@@ -290,7 +290,7 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
 /// Simulates an identified motor on new data (cross-validation) and returns the fit (3.39).
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] Expected<double> validate_integrating_motor(const IntegratingMotor& m, const std::vector<double>& u,
-                                                                 const std::vector<double>& y, units::Time<double> sample_time) {
+                                                          const std::vector<double>& y, units::Time<double> sample_time) {
   const double ts = sample_time.value();
   if (auto e = detail::check_io(u, y, ts, 0, "validate_integrating_motor")) return *e;
   if (!(m.T > 0) || !(m.L >= 0)) return make_error(Errc::invalid_argument, "validate_integrating_motor: the model is not valid");
@@ -308,9 +308,9 @@ struct BoostDynamics {
 
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] Expected<BoostDynamics> identify_boost_dynamics(const std::vector<double>& wastegate_position,
-                                                                     const std::vector<double>& turbo_speed,
-                                                                     const std::vector<double>& boost_pressure,
-                                                                     units::Time<double> sample_time, int max_delay = 10) {
+                                                              const std::vector<double>& turbo_speed,
+                                                              const std::vector<double>& boost_pressure,
+                                                              units::Time<double> sample_time, int max_delay = 10) {
   auto speed = identify_first_order(wastegate_position, turbo_speed, sample_time, max_delay);
   if (!speed) return make_error(speed.error().code, "identify_boost_dynamics (position to speed): " + speed.error().message);
   auto boost = identify_first_order(turbo_speed, boost_pressure, sample_time, max_delay);

@@ -49,7 +49,7 @@ namespace detail {
 
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 std::optional<Error> check_riccati(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
-                                          const Eigen::MatrixXd& R, const char* fn, TimeDomain domain) {
+                                   const Eigen::MatrixXd& R, const char* fn, TimeDomain domain) {
   const auto n = A.rows();
   if (A.cols() != n) return make_error(Errc::size_mismatch, std::string(fn) + ": A is " + dims(A) + ", not square");
   if (n == 0) return make_error(Errc::size_mismatch, std::string(fn) + ": A is empty");
@@ -73,7 +73,7 @@ std::optional<Error> check_riccati(const Eigen::MatrixXd& A, const Eigen::Matrix
 
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 double care_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, const Eigen::MatrixXd& Q,
-                            const Eigen::MatrixXd& X) {
+                     const Eigen::MatrixXd& X) {
   const Eigen::MatrixXd AtX = A.transpose() * X, XA = X * A, XGX = X * G * X;
   const double scale = Q.norm() + AtX.norm() + XA.norm() + XGX.norm();
   return (AtX + XA - XGX + Q).norm() / std::max(scale, 1e-300);
@@ -99,7 +99,7 @@ Eigen::MatrixXd lyapunov_kronecker(const Eigen::MatrixXd& A, const Eigen::Matrix
 
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 double dare_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
-                            const Eigen::MatrixXd& R, const Eigen::MatrixXd& X) {
+                     const Eigen::MatrixXd& R, const Eigen::MatrixXd& X) {
   const Eigen::MatrixXd AtXA = A.transpose() * X * A;
   const Eigen::MatrixXd AtXB = A.transpose() * X * B;
   const Eigen::MatrixXd S = R + B.transpose() * X * B;
@@ -113,8 +113,8 @@ double dare_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const E
 /// The continuous algebraic Riccati equation (4.53) with weights Q (n x n) and R (m x m).
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] Expected<RiccatiSolution> care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                                                    const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
-                                                    const RiccatiOptions& opt = {}) {
+                                             const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
+                                             const RiccatiOptions& opt = {}) {
   if (auto e = detail::check_riccati(A, B, Q, R, "care", detail::TimeDomain::continuous)) return *e;
   const auto n = A.rows();
   const Eigen::MatrixXd G = B * R.ldlt().solve(B.transpose());
@@ -165,8 +165,8 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
 /// The discrete algebraic Riccati equation with weights Q (n x n) and R (m x m).
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] Expected<RiccatiSolution> dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                                                    const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
-                                                    const RiccatiOptions& opt = {}) {
+                                             const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
+                                             const RiccatiOptions& opt = {}) {
   if (auto e = detail::check_riccati(A, B, Q, R, "dare", detail::TimeDomain::discrete)) return *e;
   const auto n = A.rows();
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);

@@ -71,7 +71,7 @@ struct ZohResult {
 
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] Expected<ZohResult> zoh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                                             units::Time<double> sample_time) {
+                                      units::Time<double> sample_time) {
   const double ts = sample_time.value();
   if (auto e = detail::check_sample_time(ts, "zoh")) return *e;
   const auto n = A.rows(), m = B.cols();
@@ -102,8 +102,8 @@ template <int = 0>  // compiled only where called: docs/building.md, "Compile ti
 /// E[w(t) w(s)^T] = Qc delta(t - s), sampled at Ts. Qc must be symmetric positive semidefinite.
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] Expected<Eigen::MatrixXd> discretise_process_noise(const Eigen::MatrixXd& A,
-                                                                       const Eigen::MatrixXd& Qc,
-                                                                       units::Time<double> sample_time) {
+                                                                 const Eigen::MatrixXd& Qc,
+                                                                 units::Time<double> sample_time) {
   const double ts = sample_time.value();
   if (auto e = detail::check_sample_time(ts, "discretise_process_noise")) return *e;
   const auto n = A.rows();

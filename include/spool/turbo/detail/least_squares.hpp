@@ -47,7 +47,7 @@ struct LmOptions {
 /// Minimises sum r(x)^2 from x0. Returns the parameters, or not_converged / not_finite.
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] Expected<Eigen::VectorXd> levenberg_marquardt(const Residuals& f, Eigen::VectorXd x0, int n_values,
-                                                                   const char* what, const LmOptions& o = {}) {
+                                                            const char* what, const LmOptions& o = {}) {
   if (n_values < x0.size())
     return make_error(Errc::invalid_argument, std::string(what) + ": fewer data points (" + std::to_string(n_values) +
                                                   ") than parameters (" + std::to_string(x0.size()) + ")");
@@ -99,7 +99,7 @@ struct PowerLaw {
 
 template <int = 0>  // compiled only where called: docs/building.md, "Compile time"
 [[nodiscard]] Expected<PowerLaw> fit_power_law(const std::vector<double>& x, const std::vector<double>& y,
-                                                      const char* what, bool with_offset = true) {
+                                               const char* what, bool with_offset = true) {
   const auto n = static_cast<Eigen::Index>(x.size());
   if (n < (with_offset ? 3 : 2))
     return make_error(Errc::invalid_argument, std::string(what) + ": too few points for a power law");
