@@ -12,8 +12,9 @@
 #error "spool/compiled_design.hpp is for the one unit that defines SPOOL_INSTANTIATE_DESIGN before it"
 #endif
 
-// The mode is fixed by the first spool header a unit includes: one included before the macro
-// was defined made every function an extern declaration here, and the link would fail later.
+// The mode is fixed where a unit first includes spool/detail/design_instance.hpp (every header
+// with design functions does): one included before the macro was defined left the definitions
+// out of this unit, and the link would fail later.
 #include "spool/detail/design_instance.hpp"
 #if !defined(SPOOL_DESIGN_INSTANTIATING)
 #error "a spool header was included before SPOOL_INSTANTIATE_DESIGN was defined: define it first in this unit"

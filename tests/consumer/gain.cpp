@@ -1,6 +1,6 @@
 #include "gain.hpp"
 
-#include <spool/control/lqr.hpp>
+#include <spool/spool.hpp>
 
 double reference_gain_of_first_order() {
   const Eigen::MatrixXd one = Eigen::MatrixXd::Ones(1, 1);
