@@ -15,10 +15,7 @@ int main() {
   float p = 0;
   for (int k = 0; k < 1000; ++k) p = to_kPa(filter->step({kPa(150.0f)}).y);
   std::printf("filtered boost pressure after 1 s: %.3f kPa\n", static_cast<double>(p));
-  // the closed loop x' = -2 x + l0 r has unit static gain for l0 = 2, in this unit and in gain.cpp
-  const Eigen::MatrixXd one = Eigen::MatrixXd::Ones(1, 1);
-  auto l0 = spool::reference_gain(-one, one, one, one);
-  const double here = l0 ? (*l0)(0, 0) : 0.0, there = reference_gain_of_first_order();
+  const double here = reference_gain_of_first_order(), there = reference_gain_in_other_unit();
   std::printf("reference gain l0: %.6f here, %.6f in the other unit\n", here, there);
   return (p > 149.9f && p < 150.1f && std::abs(here - 2.0) < 1e-12 && std::abs(there - 2.0) < 1e-12) ? 0 : 1;
 }
