@@ -38,6 +38,7 @@ add_executable(spool_tests
   sim/rosenbrock_test.cpp
   sim/closed_loop_test.cpp
   plant/engine_test.cpp
+  plant/engine_models_test.cpp
   plant/sensor_test.cpp
   plant/turbocharged_engine_test.cpp
   detect/cusum_test.cpp
@@ -88,6 +89,8 @@ spool_compile_fail_test(boost_controller_missing_signal failtest/boost_controlle
   "have no `turbo_speed`")
 spool_compile_fail_test(boost_controller_signal_unit failtest/boost_controller_signal_unit.cpp
   "The signal `boost_pressure` must be a units::Pressure")
+spool_compile_fail_test(engine_turbine_model failtest/engine_turbine_model.cpp
+  "The turbine flow model must have `double tfp\\(Pi_t, TSP\\) const`")
 
 # ---- the installed package, consumed as a user would -----------------------------
 add_test(NAME package.install_and_consume

@@ -76,8 +76,10 @@
 #include "spool/plant/engine/engine_parameters.hpp"
 #include "spool/plant/engine/engine_simulator.hpp"
 #include "spool/plant/engine/mean_value_engine.hpp"
+#include "spool/plant/engine/refit_turbo_models.hpp"
 #include "spool/plant/engine/restrictions.hpp"
 #include "spool/plant/engine/steady_state.hpp"
+#include "spool/plant/engine/turbo_maps.hpp"
 #include "spool/plant/engine/turbocharged_engine.hpp"
 #include "spool/plant/engine/validation_bench.hpp"
 // (spool/plant/engine/reference_engine.hpp, the reference integrator, brings in Boost.Odeint:

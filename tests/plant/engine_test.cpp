@@ -8,6 +8,7 @@
 #include "spool/plant/engine/validation_bench.hpp"
 
 #include "support/allocation_guard.hpp"
+#include "support/engine_checks.hpp"
 #include "support/sequences.hpp"
 
 #include <catch2/catch.hpp>
@@ -88,21 +89,10 @@ TEST_CASE("steady states from 1500 to 5000 rpm, part to full load, conserve mass
         const auto& x = op->state;
         const auto& s = op->signals;
         ++points;
-        // mass: every junction of the air path balances within 0.1 %
-        const double w = s.w_cylinder_air;
-        CHECK(std::abs(s.w_air_filter - w) <= 1e-3 * w);
-        CHECK(std::abs(s.w_compressor - s.w_bypass - w) <= 1e-3 * w);
-        CHECK(std::abs(s.w_intercooler - w) <= 1e-3 * w);
-        CHECK(std::abs(s.w_throttle - w) <= 1e-3 * w);
-        CHECK(std::abs(s.w_turbine + s.w_wastegate - s.w_exhaust) <= 1e-3 * s.w_exhaust);
-        CHECK(std::abs(s.w_exhaust_system - s.w_exhaust) <= 1e-3 * s.w_exhaust);
-        CHECK(s.w_exhaust == Approx(w * (1 + 1 / p.stoichiometric_afr)).epsilon(1e-12));
-        // pressures: each restriction drops pressure in the direction of the flow
-        CHECK(x[p_af] < u.ambient_pressure);
-        CHECK(x[p_ic] < x[p_c]);
-        CHECK(x[p_im] < x[p_ic]);
-        CHECK(x[p_t] > u.ambient_pressure);
-        CHECK(x[p_em] > x[p_t]);
+        // mass: every junction of the air path balances within 0.1 %; pressures: each
+        // restriction drops pressure in the direction of the flow
+        spool::test::check_mass_and_pressures(*op, u);
+        CHECK(s.w_exhaust == Approx(s.w_cylinder_air * (1 + 1 / p.stoichiometric_afr)).epsilon(1e-12));
         // the turbo below its speed limit, the compressor inside the VEP4 map's range
         CHECK(x[w_tc] < p.turbo_speed_limit);
         CHECK(s.compressor_ratio < 3.5885);

@@ -82,6 +82,13 @@ template <std::floating_point T>
   return -gas.cp().value() * std::expm1(-gas.isentropic_exponent() * l);
 }
 
+/// BSR (3.33) from the head of expansion_head_per_kelvin_from_log() and TSP, for a wheel of
+/// radius r_t: TSP r_t / sqrt(2 head); zero without a head.
+template <std::floating_point T>
+[[nodiscard]] inline T blade_speed_ratio_from_head(T head_per_kelvin, T tsp, units::Length<T> radius) noexcept {
+  return head_per_kelvin > T(0) ? detail::finite_or(tsp, T(0)) * radius.value() / std::sqrt(T(2) * head_per_kelvin) : T(0);
+}
+
 namespace detail {
 template <class T>
 [[nodiscard]] inline T expansion_head_per_kelvin(T pressure_ratio, const Gas<T>& gas) noexcept {
@@ -105,7 +112,12 @@ struct BsrTurbineEfficiency {
 
   /// (3.33) from the head of expansion_head_per_kelvin_from_log().
   [[nodiscard]] T bsr_from_head(T head_per_kelvin, T tsp) const noexcept {
-    return head_per_kelvin > T(0) ? detail::finite_or(tsp, T(0)) * radius.value() / std::sqrt(T(2) * head_per_kelvin) : T(0);
+    return blade_speed_ratio_from_head(head_per_kelvin, tsp, radius);
+  }
+  /// eta from the head per kelvin and TSP (the TFP is not used): the form every turbine
+  /// efficiency model has, for a caller that holds any of them.
+  [[nodiscard]] T efficiency_at_head(T head_per_kelvin, T tsp, T /*tfp*/) const noexcept {
+    return efficiency_at_bsr(bsr_from_head(head_per_kelvin, tsp));
   }
   /// (3.34) at a blade speed ratio.
   [[nodiscard]] T efficiency_at_bsr(T blade_speed_ratio) const noexcept {
@@ -136,8 +148,12 @@ struct LinearEnthalpyTurbineEfficiency {
     return {a[i] + t * (a[i + 1] - a[i]), b[i] + t * (b[i + 1] - b[i])};
   }
   [[nodiscard]] T efficiency_at(T pressure_ratio, T tsp_value, T tfp) const noexcept {
+    return efficiency_at_head(detail::expansion_head_per_kelvin(pressure_ratio, gas), tsp_value, tfp);
+  }
+  /// (3.37) from the head per kelvin of expansion_head_per_kelvin_from_log().
+  [[nodiscard]] T efficiency_at_head(T head_per_kelvin, T tsp_value, T tfp) const noexcept {
     const Coefficients c = coefficients(tsp_value);
-    const T h = detail::expansion_head_per_kelvin(pressure_ratio, gas);
+    const T h = head_per_kelvin;
     const T eta = h > T(0) ? (c.a * detail::finite_or(tfp, T(0)) + c.b) / h : min_efficiency;
     return std::clamp(detail::finite_or(eta, min_efficiency), min_efficiency, T(1));
   }

@@ -1,7 +1,8 @@
 // What the boost controller is calibrated from, measured on the engine model as it would be
-// on an engine in a test cell (section 5.13): its compressor's map, steady states at a constant
-// air mass per revolution (the throttle holding the load while the wastegate sets the boost),
-// and wastegate steps for the identification of T_t and T_p. Design time (simulation).
+// on an engine in a test cell (section 5.13): its compressor's map (turbo_maps.hpp), steady
+// states at a constant air mass per revolution (the throttle holding the load while the
+// wastegate sets the boost), and wastegate steps for the identification of T_t and T_p.
+// Design time (simulation).
 #pragma once
 
 #include <algorithm>
@@ -16,38 +17,10 @@
 #include "spool/plant/engine/engine_experiments.hpp"
 #include "spool/plant/engine/engine_simulator.hpp"
 #include "spool/plant/engine/steady_state.hpp"
+#include "spool/plant/engine/turbo_maps.hpp"
 #include "spool/turbo/corrected.hpp"
 
 namespace spool::plant {
-
-/// The map of the engine's compressor (its basic ellipse and efficiency models) at the
-/// reference conditions: `lines` speed lines up to `max_speed` (rad/s, corrected), each from
-/// its zero-slope point (no flow, the top of the ellipse) to a pressure ratio of 1.05 or the
-/// choke side, `points` points per line.
-[[nodiscard]] inline CompressorMap compressor_map_of(const MeanValueEngine& engine, double max_speed, int lines = 8, int points = 12) {
-  const auto& c = engine.compressor();
-  const auto& eta = engine.compressor_efficiency();
-  CompressorMap map;
-  map.source = "the engine model's compressor";
-  const double p = map.reference.pressure.value(), t = map.reference.temperature.value();
-  const double k = c.gas.isentropic_exponent(), cp = c.gas.cp().value();
-  for (int i = 1; i <= lines; ++i) {
-    const double w = max_speed * static_cast<double>(i) / lines;
-    const double nd = w / (2.0 * std::numbers::pi) * c.diameter.value();
-    // the top of the ellipse: Psi = k2 in (3.7), Psi = c_p T (Pi^k - 1) / (N D)^2
-    const double pi_top = std::pow(1.0 + c.k2 * nd * nd / (cp * t), 1.0 / k);
-    CompressorSpeedLine line{units::rad_per_s(w), {}};
-    for (int j = 0; j < points; ++j) {
-      const double pi = pi_top - (pi_top - std::min(1.05, 0.5 * (1.0 + pi_top))) * static_cast<double>(j) / (points - 1);
-      const double m = c.mass_flow(units::Pressure<double>::from_value(p), units::Temperature<double>::from_value(t),
-                                   units::AngularVelocity<double>::from_value(w), pi)
-                           .value();
-      line.points.push_back({units::kg_per_s(j == 0 ? 1e-4 : m), pi, eta.efficiency_at(m, pi)});
-    }
-    map.lines.push_back(std::move(line));
-  }
-  return map;
-}
 
 /// A steady state at constant load: the throttle that gives `air_per_rev` at this wastegate
 /// position (bisection; the air rises with the throttle), or wide open if `air_per_rev` <= 0.
@@ -56,8 +29,9 @@ struct LoadPoint {
   double boost_pressure, turbo_speed, air_flow, fuel_flow, air_per_rev;
 };
 
-[[nodiscard]] inline Expected<LoadPoint> steady_state_at_load(const MeanValueEngine& engine, double engine_speed, double air_per_rev,
-                                                              double wastegate, double lambda = 1.0) {
+template <class Engine>
+[[nodiscard]] Expected<LoadPoint> steady_state_at_load(const Engine& engine, double engine_speed, double air_per_rev,
+                                                       double wastegate, double lambda = 1.0) {
   EngineInput u;
   u.engine_speed = engine_speed;
   u.wastegate = wastegate;
@@ -83,8 +57,9 @@ struct LoadPoint {
 }
 
 /// The steady states at each wastegate position of `positions` where the load is reachable.
-[[nodiscard]] inline std::vector<LoadPoint> load_line(const MeanValueEngine& engine, double engine_speed, double air_per_rev,
-                                                      const std::vector<double>& positions, double lambda = 1.0) {
+template <class Engine>
+[[nodiscard]] std::vector<LoadPoint> load_line(const Engine& engine, double engine_speed, double air_per_rev,
+                                               const std::vector<double>& positions, double lambda = 1.0) {
   std::vector<LoadPoint> v;
   for (double x : positions)
     if (auto p = steady_state_at_load(engine, engine_speed, air_per_rev, x, lambda)) v.push_back(*p);
@@ -110,10 +85,11 @@ struct LoadPoint {
 /// where that steady state has it (the turbo's own dynamics, as in the step tests of Table 5.1),
 /// unless `hold_load`, when a PI on the air flow moves it to keep the load (its own dynamics
 /// then enter the record).
-[[nodiscard]] inline Expected<EngineRecord> wastegate_step_at_load(const MeanValueEngine& engine, double engine_speed, double air_per_rev,
-                                                                   double from, double to, double before, double after,
-                                                                   double sample_time = 0.01, bool hold_load = false,
-                                                                   PidParameters throttle = {110.0, 0.05, 0.0}) {
+template <class Engine>
+[[nodiscard]] Expected<EngineRecord> wastegate_step_at_load(const Engine& engine, double engine_speed, double air_per_rev,
+                                                            double from, double to, double before, double after,
+                                                            double sample_time = 0.01, bool hold_load = false,
+                                                            PidParameters throttle = {110.0, 0.05, 0.0}) {
   auto start = steady_state_at_load(engine, engine_speed, air_per_rev, from);
   if (!start) return make_error(start.error().code, "wastegate_step_at_load: " + start.error().message);
   auto pid = design_pid<double>(throttle, PidOptions{units::seconds(sample_time), 0.1, 0.0, 100.0, false, 1.0});
@@ -125,7 +101,7 @@ struct LoadPoint {
   u.throttle = start->throttle;
   auto op = steady_state(engine, u);
   if (!op) return op.error();
-  EngineSimulator sim(engine);
+  BasicEngineSimulator<Engine> sim(engine);
   sim.set_state(op->state);
   const double air_flow = air_per_rev * engine_speed / (2.0 * std::numbers::pi);
   EngineRecord r;

@@ -14,7 +14,8 @@ namespace spool::plant {
 /// The wastegate position at which the steady state has `air_per_rev` kg of air per engine
 /// revolution, the rest of `u` held (bisection; the air falls as the wastegate opens). An error
 /// when the load is outside what the wastegate's travel gives.
-[[nodiscard]] inline Expected<double> wastegate_for_air(const MeanValueEngine& engine, EngineInput u, double air_per_rev) {
+template <class Engine>
+[[nodiscard]] Expected<double> wastegate_for_air(const Engine& engine, EngineInput u, double air_per_rev) {
   const auto air_at = [&](double wastegate) -> Expected<double> {
     u.wastegate = wastegate;
     auto op = steady_state(engine, u);
@@ -40,7 +41,8 @@ struct EngineRecord {
   std::vector<double> t, throttle, wastegate, turbo_speed, boost_pressure, intake_pressure, air_flow;
 
   /// One sample: the simulator's state after a step under `u`.
-  void append(const EngineSimulator& sim, const EngineInput& u) {
+  template <class Engine>
+  void append(const BasicEngineSimulator<Engine>& sim, const EngineInput& u) {
     t.push_back(sim.time());
     throttle.push_back(u.throttle);
     wastegate.push_back(u.wastegate);
@@ -53,12 +55,12 @@ struct EngineRecord {
 
 /// From the steady state at `u`: `before` s as it is, then `change` applied to the input,
 /// `after` s more; each sample after advancing by `sample_time`.
-template <class Change>
-[[nodiscard]] Expected<EngineRecord> step_record(const MeanValueEngine& engine, EngineInput u, Change change, double before,
+template <class Engine, class Change>
+[[nodiscard]] Expected<EngineRecord> step_record(const Engine& engine, EngineInput u, Change change, double before,
                                                  double after, double sample_time = 0.01) {
   auto op = steady_state(engine, u);
   if (!op) return op.error();
-  EngineSimulator sim(engine);
+  BasicEngineSimulator<Engine> sim(engine);
   sim.set_state(op->state);
   EngineRecord r;
   const auto n_before = static_cast<std::size_t>(before / sample_time + 0.5);

@@ -12,9 +12,11 @@
 
 namespace spool::plant {
 
-class EngineSimulator {
+/// `Engine`: a BasicMeanValueEngine with any choice of turbo models.
+template <class Engine>
+class BasicEngineSimulator {
  public:
-  explicit EngineSimulator(const MeanValueEngine& engine, double step = 1e-3, int jacobian_interval = 10) noexcept
+  explicit BasicEngineSimulator(const Engine& engine, double step = 1e-3, int jacobian_interval = 10) noexcept
       : engine_(engine), ros_(engine_state_scale(), jacobian_interval), h_(step) {
     x_ = engine_.initial_state(u_);
     prepared_ = engine_.prepare(u_);
@@ -50,11 +52,11 @@ class EngineSimulator {
     if (changed(to)) ros_.refresh();
     u_ = to;
     prepared_ = engine_.prepare(to);
-    const MeanValueEngine::PreparedInput start = engine_.with_wastegate(prepared_, wastegate_from);
+    const PreparedEngineInput start = engine_.with_wastegate(prepared_, wastegate_from);
     // f_t = df/du du/dt for the valve's motion, with df/du by a difference quotient taken
     // whenever the Jacobian is refreshed
     if (ros_.refresh_due()) {
-      MeanValueEngine::PreparedInput moved = start;
+      PreparedEngineInput moved = start;
       const double du = 1e-4 * engine_.parameters().wastegate_area;
       moved.wastegate_area += du;
       df_dwastegate_ = (engine_.derivative(x_, moved) - engine_.derivative(x_, start)) / du;
@@ -70,9 +72,9 @@ class EngineSimulator {
   [[nodiscard]] EngineSignals signals() const noexcept { return engine_.signals(x_, u_); }
   [[nodiscard]] double time() const noexcept { return t_; }
   /// The input of the last advance(), as the model uses it (limited, with its derived terms).
-  [[nodiscard]] const MeanValueEngine::PreparedInput& prepared_input() const noexcept { return prepared_; }
+  [[nodiscard]] const PreparedEngineInput& prepared_input() const noexcept { return prepared_; }
   [[nodiscard]] double step() const noexcept { return h_; }
-  [[nodiscard]] const MeanValueEngine& engine() const noexcept { return engine_; }
+  [[nodiscard]] const Engine& engine() const noexcept { return engine_; }
 
  private:
   [[nodiscard]] bool changed(const EngineInput& u) const noexcept {
@@ -80,14 +82,16 @@ class EngineSimulator {
            std::abs(u.engine_speed - u_.engine_speed) > 1.0 || std::abs(u.bypass - u_.bypass) > 0.01;
   }
 
-  const MeanValueEngine& engine_;
+  const Engine& engine_;
   sim::Ros2<engine_states> ros_;
   double h_;
   double t_ = 0.0;
   EngineInput u_{};
-  MeanValueEngine::PreparedInput prepared_{};
+  PreparedEngineInput prepared_{};
   EngineState x_;
   EngineState df_dwastegate_ = EngineState::Zero();  // per m^2 of wastegate area
 };
+
+using EngineSimulator = BasicEngineSimulator<MeanValueEngine>;
 
 }  // namespace spool::plant

@@ -13,6 +13,10 @@
 //   J dw/dt = (P_t - P_c) / max(w, w_min) - xi w         turbo shaft
 //   W_ac = eta_vol V_d w_e p_im / (4 pi R T_im)          cylinders (four-stroke)
 //
+// The compressor flow, turbine flow and turbine efficiency models are type choices
+// (BasicMeanValueEngine's parameters, any model of spool/turbo/ that meets the concepts below);
+// MeanValueEngine is the VEP4 choice: basic ellipse, square root, blade speed ratio.
+//
 // Plant simulation code: SI doubles, noexcept, allocation-free, finite for any input.
 // The equations and the parameter choices are in docs/plant/engine.md.
 #pragma once
@@ -21,6 +25,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <numbers>
 
 #include "spool/plant/engine/engine_parameters.hpp"
@@ -57,24 +62,96 @@ struct EngineSignals {
   double air_per_rev;  ///< kg of air per engine revolution
 };
 
-class MeanValueEngine {
+/// The inputs limited to their ranges (non-finite ones replaced by safe values), with the
+/// terms that depend on them alone: what the derivative needs, computed once per input.
+struct PreparedEngineInput {
+  double throttle, wastegate_area, bypass_area, w_e, lambda, p_amb, t_amb;
+};
+
+/// A compressor flow model as the engine uses it: the mass flow at the inlet's pressure and
+/// temperature, the speed and the pressure ratio (BasicEllipseCompressor, ExtendedEllipseCompressor).
+template <class M>
+concept EngineCompressorFlow = requires(const M& m, units::Pressure<double> p, units::Temperature<double> t,
+                                        units::AngularVelocity<double> w, double pi) {
+  { m.mass_flow(p, t, w, pi) } -> std::same_as<units::MassFlow<double>>;
+};
+/// A turbine flow model: TFP (3.22) at Pi_t and TSP (SquareRootTurbine, RestrictionTurbine).
+template <class M>
+concept EngineTurbineFlow = requires(const M& m, double pi, double tsp) {
+  { m.tfp(pi, tsp) } -> std::convertible_to<double>;
+};
+/// A turbine efficiency model: eta at the isentropic head per kelvin, TSP and TFP, with the
+/// exhaust gas it was fitted for (BsrTurbineEfficiency, LinearEnthalpyTurbineEfficiency).
+template <class M>
+concept EngineTurbineEfficiency = requires(const M& m, double head, double tsp, double tfp) {
+  { m.efficiency_at_head(head, tsp, tfp) } -> std::convertible_to<double>;
+  { m.gas } -> std::convertible_to<Gas<double>>;
+};
+
+/// The turbocharger's models in the engine. The compressor's efficiency model is the one of
+/// (3.19)-(3.20) whichever flow model is chosen.
+template <class CompressorFlow, class TurbineFlow, class TurbineEfficiency>
+struct TurboModels {
+  CompressorFlow compressor;
+  CompressorEfficiency<double> compressor_efficiency;
+  TurbineFlow turbine;
+  TurbineEfficiency turbine_efficiency;
+};
+
+using Vep4TurboModels = TurboModels<BasicEllipseCompressor<double>, SquareRootTurbine<double>, BsrTurbineEfficiency<double>>;
+
+/// The models of a parameter struct: basic ellipse (3.10)-(3.11), square root (3.26), blade
+/// speed ratio (3.33)-(3.34), and the compressor efficiency (3.19)-(3.20).
+[[nodiscard]] inline CompressorEfficiency<double> compressor_efficiency_of(const EngineParameters& p) noexcept {
+  return {p.compressor_eta_flow, p.compressor_eta_ratio, p.compressor_eta_max, p.compressor_eta_min,
+          p.compressor_q11,      p.compressor_q12,       p.compressor_q22};
+}
+[[nodiscard]] inline Vep4TurboModels turbo_models_of(const EngineParameters& p) noexcept {
+  return {{p.compressor_k1, p.compressor_k2, units::metres(p.compressor_diameter), Gas<double>{p.air_gamma, units::J_per_kgK(p.air_R)}},
+          compressor_efficiency_of(p),
+          {p.turbine_k0, p.turbine_k1},
+          {p.turbine_eta_max, p.turbine_bsr_opt, units::metres(p.turbine_diameter / 2), p.turbine_eta_min,
+           Gas<double>{p.exhaust_gamma, units::J_per_kgK(p.exhaust_R)}}};
+}
+
+template <class CompressorFlow = BasicEllipseCompressor<double>, class TurbineFlow = SquareRootTurbine<double>,
+          class TurbineEfficiency = BsrTurbineEfficiency<double>>
+class BasicMeanValueEngine {
+  static_assert(EngineCompressorFlow<CompressorFlow>,
+                "The compressor model must have `units::MassFlow<double> mass_flow(p, T, w, Pi) const` "
+                "(BasicEllipseCompressor<double>, ExtendedEllipseCompressor<double>).");
+  static_assert(EngineTurbineFlow<TurbineFlow>,
+                "The turbine flow model must have `double tfp(Pi_t, TSP) const` (SquareRootTurbine<double>, RestrictionTurbine<double>).");
+  static_assert(EngineTurbineEfficiency<TurbineEfficiency>,
+                "The turbine efficiency model must have `double efficiency_at_head(head, TSP, TFP) const` and a `gas` "
+                "(BsrTurbineEfficiency<double>, LinearEnthalpyTurbineEfficiency<double, N>).");
+
  public:
-  explicit MeanValueEngine(const EngineParameters& p = vep4()) noexcept
+  using Models = TurboModels<CompressorFlow, TurbineFlow, TurbineEfficiency>;
+  using PreparedInput = PreparedEngineInput;
+
+  /// The engine of `p` with the turbo models of `p` (only for the VEP4 choice of models).
+  explicit BasicMeanValueEngine(const EngineParameters& p = vep4()) noexcept
+    requires std::same_as<Models, Vep4TurboModels>
+      : BasicMeanValueEngine(p, turbo_models_of(p)) {}
+  /// The engine of `p` with other turbo models, e.g. fitted to a map (spool/turbo/fit_*.hpp);
+  /// the turbo's own parameters in `p` (inertia, friction, speed limit, diameters) still hold.
+  BasicMeanValueEngine(const EngineParameters& p, const Models& m) noexcept
       : p_(p),
-        compressor_{p.compressor_k1, p.compressor_k2, units::metres(p.compressor_diameter), Gas<double>{p.air_gamma, units::J_per_kgK(p.air_R)}},
-        efficiency_{p.compressor_eta_flow, p.compressor_eta_ratio, p.compressor_eta_max, p.compressor_eta_min,
-                    p.compressor_q11,      p.compressor_q12,       p.compressor_q22},
-        turbine_{p.turbine_k0, p.turbine_k1},
-        turbine_eta_{p.turbine_eta_max, p.turbine_bsr_opt, units::metres(p.turbine_diameter / 2), p.turbine_eta_min,
-                     Gas<double>{p.exhaust_gamma, units::J_per_kgK(p.exhaust_R)}},
+        compressor_(m.compressor),
+        efficiency_(m.compressor_efficiency),
+        turbine_(m.turbine),
+        turbine_eta_(m.turbine_efficiency),
         throttle_{p.air_gamma, p.air_R, p.throttle_pi_lin},
         valve_{p.exhaust_gamma, p.exhaust_R, p.wastegate_pi_lin},
         bypass_{p.air_gamma, p.air_R, p.throttle_pi_lin} {}
 
   [[nodiscard]] const EngineParameters& parameters() const noexcept { return p_; }
   /// The compressor's flow and efficiency models, e.g. to draw the map a test cell would measure.
-  [[nodiscard]] const BasicEllipseCompressor<double>& compressor() const noexcept { return compressor_; }
+  [[nodiscard]] const CompressorFlow& compressor() const noexcept { return compressor_; }
   [[nodiscard]] const CompressorEfficiency<double>& compressor_efficiency() const noexcept { return efficiency_; }
+  [[nodiscard]] const TurbineFlow& turbine() const noexcept { return turbine_; }
+  [[nodiscard]] const TurbineEfficiency& turbine_efficiency() const noexcept { return turbine_eta_; }
 
   /// Ambient pressure in every volume, the turbo at `turbo_speed`, the throttle at its command.
   [[nodiscard]] EngineState initial_state(const EngineInput& u, double turbo_speed = 2000.0) const noexcept {
@@ -86,9 +163,6 @@ class MeanValueEngine {
 
   /// The inputs limited to their ranges (non-finite ones replaced by safe values), with the
   /// terms that depend on them alone: what derivative() needs, computed once per input.
-  struct PreparedInput {
-    double throttle, wastegate_area, bypass_area, w_e, lambda, p_amb, t_amb;
-  };
   [[nodiscard]] PreparedInput prepare(const EngineInput& u) const noexcept {
     return {clean(u.throttle, 0.0, 0.0, 100.0),
             p_.wastegate_area * clean(u.wastegate, 1.0, 0.0, 1.0),
@@ -163,7 +237,10 @@ class MeanValueEngine {
     // compressor: (3.10)-(3.11) and (3.19)-(3.20); its outlet temperature from the efficiency
     s.compressor_ratio = pc / paf;
     const double rise = std::expm1(kc * std::max(std::log(s.compressor_ratio), 0.0));  // Pi_c^((gamma-1)/gamma) - 1
-    s.w_compressor = compressor_.mass_flow_at_rise(units::Pa(paf), units::kelvin(ta), units::rad_per_s(w), rise).value();
+    if constexpr (requires { compressor_.mass_flow_at_rise(units::Pa(paf), units::kelvin(ta), units::rad_per_s(w), rise); })
+      s.w_compressor = compressor_.mass_flow_at_rise(units::Pa(paf), units::kelvin(ta), units::rad_per_s(w), rise).value();
+    else
+      s.w_compressor = compressor_.mass_flow(units::Pa(paf), units::kelvin(ta), units::rad_per_s(w), s.compressor_ratio).value();
     s.compressor_corrected_flow = s.w_compressor * std::sqrt(ta / p_.compressor_t_ref) / (paf / p_.compressor_p_ref);
     s.compressor_efficiency = efficiency_.efficiency_at(s.compressor_corrected_flow, s.compressor_ratio);
     s.t_compressor = ta * (1.0 + rise / s.compressor_efficiency);
@@ -198,11 +275,21 @@ class MeanValueEngine {
     const double inv_sqrt_tem = 1.0 / std::sqrt(tem);
     s.turbine_ratio = pem / pt;
     const double log_pi_t = std::log(s.turbine_ratio);
-    s.w_turbine = turbine_.tfp_from_log(log_pi_t) * pem * inv_sqrt_tem;  // (3.22)
     const double tsp = w * inv_sqrt_tem;
+    double tfp;
+    if constexpr (requires { turbine_.tfp_from_log(log_pi_t); })
+      tfp = turbine_.tfp_from_log(log_pi_t);
+    else
+      tfp = turbine_.tfp(s.turbine_ratio, tsp);
+    s.w_turbine = tfp * pem * inv_sqrt_tem;  // (3.22)
     const double head = expansion_head_per_kelvin_from_log(log_pi_t, turbine_eta_.gas);
-    s.bsr = turbine_eta_.bsr_from_head(head, tsp);
-    s.turbine_efficiency = s.turbine_ratio > 1.0 ? turbine_eta_.efficiency_at_bsr(s.bsr) : 0.0;
+    if constexpr (requires { turbine_eta_.efficiency_at_bsr(head); }) {
+      s.bsr = turbine_eta_.bsr_from_head(head, tsp);
+      s.turbine_efficiency = s.turbine_ratio > 1.0 ? turbine_eta_.efficiency_at_bsr(s.bsr) : 0.0;
+    } else {
+      s.bsr = blade_speed_ratio_from_head(head, tsp, units::metres(p_.turbine_diameter / 2));
+      s.turbine_efficiency = s.turbine_ratio > 1.0 ? turbine_eta_.efficiency_at_head(head, tsp, tfp) : 0.0;
+    }
     const double dh = s.turbine_efficiency * head * tem;
     s.turbine_power = s.w_turbine * dh;
     const double t_out = tem * (1.0 - s.turbine_efficiency * head / turbine_eta_.gas.cp().value());
@@ -221,11 +308,14 @@ class MeanValueEngine {
   [[nodiscard]] static double pressure(double p) noexcept { return std::isfinite(p) ? std::clamp(p, 1000.0, 1e7) : 1e5; }
 
   EngineParameters p_;
-  BasicEllipseCompressor<double> compressor_;
+  CompressorFlow compressor_;
   CompressorEfficiency<double> efficiency_;
-  SquareRootTurbine<double> turbine_;
-  BsrTurbineEfficiency<double> turbine_eta_;
+  TurbineFlow turbine_;
+  TurbineEfficiency turbine_eta_;
   CompressibleRestriction throttle_, valve_, bypass_;
 };
+
+/// The VEP4 engine's choice of turbo models.
+using MeanValueEngine = BasicMeanValueEngine<>;
 
 }  // namespace spool::plant

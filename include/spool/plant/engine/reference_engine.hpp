@@ -28,7 +28,9 @@ struct ReferenceEngineOptions {
   double absolute_tolerance = 1e-10;  ///< in each state's own unit (Pa, rad/s, %, travel, travel/s)
 };
 
-class ReferenceEngine {
+/// `Engine`: a BasicMeanValueEngine with any choice of turbo models.
+template <class Engine>
+class BasicReferenceEngine {
  public:
   using input = PlantInput;
   using measurement = EngineMeasurements;
@@ -36,7 +38,7 @@ class ReferenceEngine {
   static constexpr std::size_t valve_position = engine_states, valve_velocity = engine_states + 1;
 
   /// The same options as the fixed-step plant it is the reference of.
-  ReferenceEngine(const MeanValueEngine& engine, const TurbochargedEngineOptions& o, const ReferenceEngineOptions& r = {})
+  BasicReferenceEngine(const Engine& engine, const TurbochargedEngineOptions& o, const ReferenceEngineOptions& r = {})
       : engine_(engine), o_(o), r_(r), actuator_(o.actuator, o.pulsation), sensors_(o.sensors, o.actuator, o.seed) {}
 
   /// Starts an experiment at t = 0, as TurbochargedEngine::set_state does.
@@ -118,7 +120,7 @@ class ReferenceEngine {
     crank_angle_ = angle_start + we * (t_stop - t_start);
   }
 
-  const MeanValueEngine& engine_;
+  const Engine& engine_;
   TurbochargedEngineOptions o_;
   ReferenceEngineOptions r_;
   ElectricActuator actuator_;  // its model only (acceleration), not its integrator
@@ -129,5 +131,7 @@ class ReferenceEngine {
   double applied_u_ = 0.0, t_ = 0.0, crank_angle_ = 0.0;
   long evaluations_ = 0;
 };
+
+using ReferenceEngine = BasicReferenceEngine<MeanValueEngine>;
 
 }  // namespace spool::plant

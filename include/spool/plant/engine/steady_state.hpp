@@ -36,12 +36,13 @@ struct SteadyStateOptions {
   double initial_turbo_speed = 5000.0;  ///< rad/s
 };
 
-[[nodiscard]] inline Expected<EngineOperatingPoint> steady_state(const MeanValueEngine& engine, const EngineInput& u,
-                                                                 const SteadyStateOptions& o = {}) {
+template <class Engine>
+[[nodiscard]] Expected<EngineOperatingPoint> steady_state(const Engine& engine, const EngineInput& u,
+                                                          const SteadyStateOptions& o = {}) {
   const EngineState scale = engine_state_scale();
   EngineState x = engine.initial_state(u, o.initial_turbo_speed);
   sim::Ros2<engine_states> ros(scale, 1);
-  const MeanValueEngine::PreparedInput prepared = engine.prepare(u);
+  const PreparedEngineInput prepared = engine.prepare(u);
   const auto f = [&](const EngineState& s) { return engine.derivative(s, prepared); };
   double h = 1e-3;
   for (int k = 1; k <= o.max_steps; ++k) {

@@ -114,8 +114,9 @@ class EngineSensors {
 }
 
 /// The true values of what the sensors measure, from the engine's state and prepared input.
-[[nodiscard]] inline EngineMeasurements sensed_signals(const MeanValueEngine& engine, const EngineState& x,
-                                                       const MeanValueEngine::PreparedInput& u, double valve_position) noexcept {
+template <class Engine>
+[[nodiscard]] EngineMeasurements sensed_signals(const Engine& engine, const EngineState& x, const PreparedEngineInput& u,
+                                                double valve_position) noexcept {
   return {valve_position, x[w_tc], engine.air_filter_flow(x, u), u.p_amb, u.t_amb, x[p_ic], x[p_im]};
 }
 
@@ -136,12 +137,14 @@ struct TurbochargedEngineOptions {
   std::uint64_t seed = 1;        ///< of the sensors' noise (each sensor its own stream)
 };
 
-class TurbochargedEngine {
+/// `Engine`: a BasicMeanValueEngine with any choice of turbo models.
+template <class Engine>
+class BasicTurbochargedEngine {
  public:
   using input = PlantInput;
   using measurement = EngineMeasurements;
 
-  explicit TurbochargedEngine(const MeanValueEngine& engine, const TurbochargedEngineOptions& o = {}) noexcept
+  explicit BasicTurbochargedEngine(const Engine& engine, const TurbochargedEngineOptions& o = {}) noexcept
       : o_(o),
         sim_(engine, o.engine_step, o.jacobian_interval),
         actuator_(o.actuator, o.pulsation, static_cast<std::uint32_t>(o.seed)),
@@ -189,7 +192,7 @@ class TurbochargedEngine {
   void restrict_wastegate_travel(double lo, double hi) noexcept { actuator_.restrict_travel(lo, hi); }
   /// Sets the wastegate's Coulomb friction, travel/s^2 (a fouled shaft), for fault injection.
   void set_wastegate_friction(double coulomb) noexcept { actuator_.set_coulomb_friction(coulomb); }
-  [[nodiscard]] const EngineSimulator& engine() const noexcept { return sim_; }
+  [[nodiscard]] const BasicEngineSimulator<Engine>& engine() const noexcept { return sim_; }
   [[nodiscard]] EngineSignals signals() const noexcept { return sim_.signals(); }
   [[nodiscard]] double time() const noexcept { return sim_.time(); }
   [[nodiscard]] const TurbochargedEngineOptions& options() const noexcept { return o_; }
@@ -206,10 +209,12 @@ class TurbochargedEngine {
   void reset_sensors() noexcept { sensors_.reset(truth()); }
 
   TurbochargedEngineOptions o_;
-  EngineSimulator sim_;
+  BasicEngineSimulator<Engine> sim_;
   ElectricActuator actuator_;
   EngineSensors sensors_;
   double last_drop_ = NAN;  // p_em - p_t at the last step's start; NaN before the first
 };
+
+using TurbochargedEngine = BasicTurbochargedEngine<MeanValueEngine>;
 
 }  // namespace spool::plant

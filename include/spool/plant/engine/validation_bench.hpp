@@ -33,9 +33,10 @@ struct ValidationBenchResult {
 
 /// Holds `air_flow` (kg/s, at the compressor, where the air-mass sensor is) and `turbo_speed`
 /// (rad/s) for `duration`, from the engine at `u` with the wastegate open.
-[[nodiscard]] inline Expected<ValidationBenchResult> run_validation_bench(const MeanValueEngine& engine, EngineInput u,
-                                                                          double air_flow, double turbo_speed, double duration,
-                                                                          const ValidationBenchOptions& o = {}) {
+template <class Engine>
+[[nodiscard]] Expected<ValidationBenchResult> run_validation_bench(const Engine& engine, EngineInput u, double air_flow,
+                                                                   double turbo_speed, double duration,
+                                                                   const ValidationBenchOptions& o = {}) {
   const std::string fn = "run_validation_bench: ";
   if (!(air_flow > 0) || !(turbo_speed > 0) || !(duration > 0) || !std::isfinite(air_flow + turbo_speed + duration))
     return make_error(Errc::invalid_argument, fn + "the air flow, turbo speed and duration must be positive");
@@ -50,7 +51,7 @@ struct ValidationBenchResult {
   if (!start) return make_error(start.error().code, fn + start.error().message);
   throttle->reset(units::Ratio<double>::from_value(u.throttle));
   wastegate->reset(units::Ratio<double>::from_value(u.wastegate));
-  EngineSimulator sim(engine);
+  BasicEngineSimulator<Engine> sim(engine);
   sim.set_state(start->state);
   ValidationBenchResult res{};
   const double ts = o.sample_time.value();

@@ -1,0 +1,210 @@
+// The engine with other turbo models: the extended-ellipse compressor, the restriction turbine
+// and the linear-enthalpy efficiency in place of the VEP4 engine's basic ellipse, square root
+// and blade speed ratio. The engine's signals against each model's own evaluation, its steady
+// states against the physics and against the VEP4 engine whose maps the models were fitted to,
+// and the closed-loop plant over it: finite and allocation-free.
+#include "spool/plant/engine/refit_turbo_models.hpp"
+#include "spool/plant/engine/steady_state.hpp"
+#include "spool/plant/engine/turbocharged_engine.hpp"
+
+#include "support/allocation_guard.hpp"
+#include "support/engine_checks.hpp"
+#include "support/sequences.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+
+using namespace spool;
+using namespace spool::plant;
+
+namespace {
+constexpr double rpm_to_rad = std::numbers::pi / 30.0;
+
+const RefittedTurboModels<12>& refitted() {
+  static const RefittedTurboModels<12> r = refit_turbo_models<12>(MeanValueEngine{}).value();
+  return r;
+}
+
+using FittedEngine = BasicMeanValueEngine<ExtendedEllipseCompressor<double>, RestrictionTurbine<double>,
+                                          LinearEnthalpyTurbineEfficiency<double, 13>>;
+using FittedFlowEngine = BasicMeanValueEngine<ExtendedEllipseCompressor<double>, RestrictionTurbine<double>,
+                                              BsrTurbineEfficiency<double>>;
+
+FittedEngine fitted_engine() { return FittedEngine(vep4(), refitted().models); }
+FittedFlowEngine fitted_flow_engine() {
+  const MeanValueEngine vep4_engine;
+  const auto& m = refitted().models;
+  return FittedFlowEngine(vep4(), {m.compressor, m.compressor_efficiency, m.turbine, vep4_engine.turbine_efficiency()});
+}
+
+EngineInput input(double rpm, double throttle, double wastegate) {
+  EngineInput u;
+  u.engine_speed = rpm * rpm_to_rad;
+  u.throttle = throttle;
+  u.wastegate = wastegate;
+  return u;
+}
+
+/// f(u) at each of the 40 points of the steady-state grid of engine_test.cpp.
+template <class F>
+void over_grid(F f) {
+  for (double rpm : {1500.0, 2000.0, 3000.0, 4000.0, 5000.0})
+    for (double throttle : {15.0, 30.0, 60.0, 100.0})
+      for (double wastegate : {1.0, 0.3}) {
+        INFO(rpm << " rpm, throttle " << throttle << " %, wastegate " << wastegate);
+        f(input(rpm, throttle, wastegate));
+      }
+}
+}  // namespace
+
+TEST_CASE("an extended ellipse whose zero-slope line falls below its choke line is refused, with the speeds named",
+          "[plant][engine][models]") {
+  // Pi_C = 1.1 at every speed, Pi_Z = 1 + 2 * 0.5 n^2: the lines cross at n = sqrt(0.1) = 0.316
+  ExtendedEllipseCompressor<double> m{{0.0, 0.2, 1.0, 0.2, 0.5, 1.1, 0.0, 1.0, 0.0, 1.0, 0.5, 2.0, 2.0, 0.0, 1.0},
+                                      units::rad_per_s(20000.0), 2.0, units::kPa(100.0), units::kelvin(298.0)};
+  const auto e = check_extended_ellipse(m, 0.02);
+  REQUIRE(e);
+  CHECK_THAT(e->message, Catch::Contains("from 0.020000 to 0.3159"));  // the last of the 500 speeds below 0.3162
+  CHECK_FALSE(check_extended_ellipse(m, 0.317));
+  // the VEP4 compressor's own map, fitted with the zero-flow tops left out but its choke ends
+  // only down to Pi = 1.05: the fit meets the map and crosses its lines below it
+  RefitOptions o;
+  o.compressor_points = 12;
+  o.compressor_min_ratio = 1.05;
+  const auto r = refit_turbo_models<12>(MeanValueEngine{}, o);
+  REQUIRE_FALSE(r);
+  CHECK_THAT(r.error().message, Catch::Contains("cannot serve the engine") && Catch::Contains("zero-slope line"));
+}
+
+// One test case, so that the fit (seconds of Levenberg-Marquardt) is made once for every section.
+TEST_CASE("the VEP4 engine over other turbo models fitted to its own maps", "[plant][engine][models]") {
+  SECTION("the models fitted to the VEP4 turbo's own maps describe them closely") {
+    const auto& r = refitted();
+    // the restriction turbine follows the square root within a few per cent over the map; the
+    // extended ellipse follows the basic one on average, worst at the low-flow end of the lines;
+    // the linear-enthalpy form cannot follow the BSR parabola over a whole speed line
+    CHECK(r.turbine_error.mean < 0.02);
+    CHECK(r.turbine_error.max < 0.08);
+    CHECK(r.compressor_error.mean < 0.06);
+    CHECK(r.turbine_efficiency_error.mean < 0.06);
+    CHECK(r.turbine_map.lines.size() == 12);
+    for (const auto& line : r.turbine_map.lines) CHECK(line.points.size() >= 3);
+  }
+  SECTION("with other turbo models the engine's signals are those models' own evaluations") {
+    const FittedEngine engine = fitted_engine();
+    const auto& m = refitted().models;
+    const EngineInput u = input(3000.0, 100.0, 0.3);
+    int checked = 0;
+    for (double speed : {3000.0, 9000.0, 15000.0, 21000.0})
+      for (double pc : {105e3, 150e3, 200e3})
+        for (double pem_ratio : {1.2, 1.6, 2.4}) {
+          EngineState x = engine.initial_state(u, speed);
+          x[p_af] = 98e3;
+          x[p_c] = pc;
+          x[p_ic] = pc - 3e3;
+          x[p_im] = pc - 10e3;
+          x[p_t] = 108e3;
+          x[p_em] = pem_ratio * x[p_t];
+          const EngineSignals s = engine.signals(x, u);
+          INFO(speed << " rad/s, p_c " << pc << " Pa, Pi_t " << pem_ratio);
+          // compressor (3.5), (3.18) through the corrected quantities, at Pi = p_c / p_af
+          const double w_c = m.compressor
+                                 .mass_flow(units::Pa(98e3), units::kelvin(u.ambient_temperature), units::rad_per_s(speed),
+                                            pc / 98e3)
+                                 .value();
+          CHECK(s.w_compressor == Approx(w_c).epsilon(1e-12));
+          const double m_corr = w_c * std::sqrt(u.ambient_temperature / 293.15) / (98e3 / 101300.0);
+          CHECK(s.compressor_efficiency == Approx(m.compressor_efficiency.efficiency_at(m_corr, pc / 98e3)).epsilon(1e-12));
+          // turbine (3.22), (3.24)-(3.25), at the engine's exhaust-manifold temperature
+          const double tem = s.t_exhaust_manifold;
+          const double w_t = turbine_mass_flow(m.turbine, units::Pa(x[p_em]), units::kelvin(tem), units::Pa(x[p_t]),
+                                               units::rad_per_s(speed))
+                                 .value();
+          CHECK(s.w_turbine == Approx(w_t).epsilon(1e-12));
+          // efficiency (3.37), from Pi_t through its own head, not the engine's shared logarithm
+          const double tsp = speed / std::sqrt(tem);
+          const double tfp = m.turbine.tfp(pem_ratio, tsp);
+          CHECK(s.turbine_efficiency == Approx(m.turbine_efficiency.efficiency_at(pem_ratio, tsp, tfp)).epsilon(1e-9));
+          // the BSR signal of the engine's wheel (3.33), whatever the efficiency model
+          const double head = 1.3 * 290.0 / 0.3 * (1.0 - std::pow(pem_ratio, -0.3 / 1.3));  // c_p = gamma R / (gamma - 1)
+          CHECK(s.bsr == Approx(tsp * 0.0383 / 2 / std::sqrt(2 * head)).epsilon(1e-9));
+          ++checked;
+        }
+    CHECK(checked == 36);
+  }
+  SECTION("steady states with the extended ellipse and the restriction turbine are the VEP4 engine's") {
+    const MeanValueEngine vep4_engine;
+    const FittedFlowEngine engine = fitted_flow_engine();
+    int boosting = 0;
+    over_grid([&](const EngineInput& u) {
+      const auto a = steady_state(vep4_engine, u);
+      const auto b = steady_state(engine, u);
+      REQUIRE(a);
+      REQUIRE(b);
+      // the air path is the same: flows and boost follow the fits' accuracy
+      CHECK(b->signals.w_cylinder_air == Approx(a->signals.w_cylinder_air).epsilon(0.015));
+      CHECK(b->state[p_ic] == Approx(a->state[p_ic]).epsilon(0.015));
+      // where the turbo does work (boost above 105 kPa) its speed agrees too; idling with the
+      // wastegate open it turns at Pi_t near 1, where the restriction fit is least accurate
+      if (a->state[p_ic] > 105e3) {
+        ++boosting;
+        CHECK(b->state[w_tc] == Approx(a->state[w_tc]).epsilon(0.04));
+      }
+    });
+    CHECK(boosting >= 10);
+  }
+  SECTION("with every turbo model replaced, steady states conserve mass and order the pressures") {
+    const FittedEngine engine = fitted_engine();
+    const auto& p = engine.parameters();
+    int points = 0;
+    over_grid([&](const EngineInput& u) {
+      const auto op = steady_state(engine, u);
+      REQUIRE(op);
+      const auto& x = op->state;
+      const auto& s = op->signals;
+      ++points;
+      spool::test::check_mass_and_pressures(*op, u);
+      CHECK(x[w_tc] > 0.0);
+      CHECK(x[w_tc] < p.turbo_speed_limit);
+      CHECK(s.turbine_efficiency >= p.turbine_eta_min);
+      CHECK(s.turbine_efficiency <= 1.0);
+    });
+    CHECK(points == 40);
+  }
+  SECTION("the closed-loop plant over other turbo models is finite for any input and allocation-free") {
+    const FittedEngine engine = fitted_engine();
+    const auto op = steady_state(engine, input(3000.0, 100.0, 0.3)).value();
+    BasicTurbochargedEngine<FittedEngine> plant(engine);
+    PlantInput u;
+    u.engine_speed = 3000.0 * rpm_to_rad;
+    u.throttle = 100.0;
+    plant.set_state(op.state, 0.3, u);
+    const auto hostile = spool::test::hostile_values<double>();
+    bool finite = true;
+    std::size_t counted = 0;
+    {
+      spool::test::AllocationGuard guard;
+      for (int k = 0; k < 500; ++k) {  // a duty that closes the valve, then every hostile input
+        u.wastegate_duty = 0.3;
+        plant.advance(u, 1e-3);
+      }
+      for (double v : hostile)  // into one input at a time
+        for (double PlantInput::*field : {&PlantInput::throttle, &PlantInput::wastegate_duty, &PlantInput::engine_speed,
+                                          &PlantInput::lambda, &PlantInput::ambient_pressure, &PlantInput::ambient_temperature,
+                                          &PlantInput::bypass}) {
+          PlantInput w = u;
+          w.*field = v;
+          for (int k = 0; k < 5; ++k) plant.advance(w, 1e-3);
+          finite = finite && plant.engine_state().allFinite() && std::isfinite(plant.actuator().position());
+        }
+      counted = guard.allocations();
+    }
+    CHECK(finite);
+    CHECK(counted == 0);
+    const double position = plant.actuator().position();
+    CHECK(position >= 0.0);
+    CHECK(position <= 1.0);
+  }
+}
