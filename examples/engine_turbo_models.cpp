@@ -111,7 +111,22 @@ int main(int argc, char** argv) {
         c_thr.push_back(throttle);
         c_wg.push_back(wastegate);
       }
-  std::printf("\nT_t, wastegate 0.3 -> 0.25 at 3000 rpm, wide open: vep4 %.3f s, flows %.3f s, all %.3f s\n",
+  {  // the two efficiency models at one VEP4 steady state (the same Pi_t, TSP and TFP)
+    EngineInput u;
+    u.engine_speed = 3000.0 * std::numbers::pi / 30.0;
+    u.throttle = 100.0;
+    u.wastegate = 0.3;
+    const auto op = steady_state(vep4_engine, u);
+    if (op) {
+      const auto& s = op->signals;
+      const double tem = s.t_exhaust_manifold, tsp = op->state[w_tc] / std::sqrt(tem);
+      const double tfp = s.w_turbine * std::sqrt(tem) / op->state[p_em];
+      std::printf("\nturbine efficiency at vep4's 3000 rpm, wide open, wastegate 0.3 (Pi_t %.3f, TSP %.1f): BSR %.3f, "
+                  "linear enthalpy %.3f\n",
+                  s.turbine_ratio, tsp, s.turbine_efficiency, m.turbine_efficiency.efficiency_at(s.turbine_ratio, tsp, tfp));
+    }
+  }
+  std::printf("T_t, wastegate 0.3 -> 0.25 at 3000 rpm, wide open: vep4 %.3f s, flows %.3f s, all %.3f s\n",
               turbo_time_constant(vep4_engine), turbo_time_constant(flows), turbo_time_constant(all));
   const std::string path = out + "/engine_turbo_models.csv";
   spool::examples::write_csv(path,

@@ -66,7 +66,7 @@ TEST_CASE("an extended ellipse whose zero-slope line falls below its choke line 
                                       units::rad_per_s(20000.0), 2.0, units::kPa(100.0), units::kelvin(298.0)};
   const auto e = check_extended_ellipse(m, 0.02);
   REQUIRE(e);
-  CHECK_THAT(e->message, Catch::Contains("from 0.020000 to 0.3159"));  // the last of the 500 speeds below 0.3162
+  CHECK_THAT(e->message, Catch::Contains("from 0.020000 to 0.3159"));  // the highest of the 501 speeds below 0.3162
   CHECK_FALSE(check_extended_ellipse(m, 0.317));
   // the VEP4 compressor's own map, fitted with the zero-flow tops left out but its choke ends
   // only down to Pi = 1.05: the fit meets the map and crosses its lines below it
@@ -76,6 +76,59 @@ TEST_CASE("an extended ellipse whose zero-slope line falls below its choke line 
   const auto r = refit_turbo_models<12>(MeanValueEngine{}, o);
   REQUIRE_FALSE(r);
   CHECK_THAT(r.error().message, Catch::Contains("cannot serve the engine") && Catch::Contains("zero-slope line"));
+}
+
+TEST_CASE("the maps drawn from the engine are what the engine does at their points", "[plant][engine][models]") {
+  const MeanValueEngine engine;
+  EngineInput u = input(3000.0, 100.0, 0.3);
+  // the compressor map at its reference conditions (100 kPa, 298 K): the engine with its
+  // compressor inlet there
+  u.ambient_temperature = 298.0;
+  const auto cmap = compressor_map_of(engine, engine.parameters().turbo_speed_limit, 4, 6);
+  int compared = 0;
+  for (const auto& line : cmap.lines)
+    for (std::size_t j = 1; j < line.points.size(); ++j) {  // the top (zero flow) is stored as 1e-4 kg/s
+      const auto& pt = line.points[j];
+      EngineState x = engine.initial_state(u, line.corrected_speed.value());
+      x[p_af] = 100e3;
+      x[p_c] = pt.pressure_ratio * 100e3;
+      const auto s = engine.signals(x, u);
+      CHECK(s.w_compressor == Approx(pt.corrected_mass_flow.value()).epsilon(1e-9));
+      CHECK(s.compressor_efficiency == Approx(pt.efficiency).epsilon(1e-9));
+      ++compared;
+    }
+  CHECK(compared == 20);
+  // the turbine map: a state at each point's Pi_t, with the turbo speed that gives its TSP at
+  // the engine's exhaust-manifold temperature there (which does not depend on the turbo speed)
+  const auto tmap = turbine_map_of(engine, 600.0, 3.0, 3, 12).value();
+  for (const auto& line : tmap.lines)
+    for (const auto& pt : line.points) {
+      EngineState x = engine.initial_state(u);
+      x[p_t] = 108e3;
+      x[p_em] = pt.pressure_ratio * 108e3;
+      x[p_im] = 150e3;
+      const double tem = engine.signals(x, u).t_exhaust_manifold;
+      x[w_tc] = line.tsp * std::sqrt(tem);
+      const auto s = engine.signals(x, u);
+      CHECK(s.t_exhaust_manifold == tem);
+      CHECK(s.w_turbine * std::sqrt(tem) / x[p_em] == Approx(pt.tfp).epsilon(1e-9));
+      CHECK(s.turbine_efficiency == Approx(pt.efficiency).epsilon(1e-9));
+    }
+}
+
+TEST_CASE("the turbine map and the refit name a bad argument", "[plant][engine][models]") {
+  const MeanValueEngine engine;
+  const auto one_point = turbine_map_of(engine, 600.0, 3.0, 4, 1);
+  REQUIRE_FALSE(one_point);
+  CHECK_THAT(one_point.error().message, Catch::Contains("two pressure ratios"));
+  CHECK_FALSE(turbine_map_of(engine, NAN, 3.0));
+  CHECK_FALSE(turbine_map_of(engine, 600.0, 1.0));
+  RefitOptions o;
+  o.full_load_exhaust_temperature = INFINITY;
+  const auto r = refit_turbo_models<12>(engine, o);
+  REQUIRE_FALSE(r);
+  CHECK(r.error().code == Errc::invalid_argument);
+  CHECK_THAT(r.error().message, Catch::Contains("full_load_exhaust_temperature"));
 }
 
 // One test case, so that the fit (seconds of Levenberg-Marquardt) is made once for every section.
@@ -89,14 +142,12 @@ TEST_CASE("the VEP4 engine over other turbo models fitted to its own maps", "[pl
     CHECK(r.turbine_error.max < 0.08);
     CHECK(r.compressor_error.mean < 0.06);
     CHECK(r.turbine_efficiency_error.mean < 0.06);
-    CHECK(r.turbine_map.lines.size() == 12);
     for (const auto& line : r.turbine_map.lines) CHECK(line.points.size() >= 3);
   }
   SECTION("with other turbo models the engine's signals are those models' own evaluations") {
     const FittedEngine engine = fitted_engine();
     const auto& m = refitted().models;
     const EngineInput u = input(3000.0, 100.0, 0.3);
-    int checked = 0;
     for (double speed : {3000.0, 9000.0, 15000.0, 21000.0})
       for (double pc : {105e3, 150e3, 200e3})
         for (double pem_ratio : {1.2, 1.6, 2.4}) {
@@ -130,9 +181,7 @@ TEST_CASE("the VEP4 engine over other turbo models fitted to its own maps", "[pl
           // the BSR signal of the engine's wheel (3.33), whatever the efficiency model
           const double head = 1.3 * 290.0 / 0.3 * (1.0 - std::pow(pem_ratio, -0.3 / 1.3));  // c_p = gamma R / (gamma - 1)
           CHECK(s.bsr == Approx(tsp * 0.0383 / 2 / std::sqrt(2 * head)).epsilon(1e-9));
-          ++checked;
         }
-    CHECK(checked == 36);
   }
   SECTION("steady states with the extended ellipse and the restriction turbine are the VEP4 engine's") {
     const MeanValueEngine vep4_engine;

@@ -71,6 +71,26 @@ TEST_CASE("the extended ellipse meets its zero-slope and choke lines (3.18)", "[
   }
 }
 
+TEST_CASE("the turbine efficiencies from the head per kelvin are (3.33)-(3.34) and (3.37) by hand", "[turbo][turbine]") {
+  // head 300 J/(kg K), TSP 500, r_t = 20 mm: BSR = 500 * 0.02 / sqrt(600) = 0.408248290463863
+  CHECK(blade_speed_ratio_from_head(300.0, 500.0, units::metres(0.02)) == Approx(0.408248290463863).epsilon(1e-14));
+  CHECK(blade_speed_ratio_from_head(0.0, 500.0, units::metres(0.02)) == 0.0);
+  // eta_max 0.6, BSR_opt 0.5: 0.6 (1 - ((0.408248 - 0.5) / 0.5)^2) = 0.5797958971132713
+  const BsrTurbineEfficiency<double> bsr{0.6, 0.5, units::metres(0.02), 0.05, exhaust<double>()};
+  CHECK(bsr.efficiency_at_head(300.0, 500.0, 1e-5) == Approx(0.5797958971132713).epsilon(1e-14));
+  // the same from the pressure ratio of that head: (1 - 300 / c_p)^(-gamma / (gamma - 1)) = 3.2608010215112584
+  CHECK(bsr.efficiency_at(3.2608010215112584, 500.0) == Approx(0.5797958971132713).epsilon(1e-12));
+  // breakpoints TSP 0, 400, 800 with a = 0, 1.4e7, 1.8e7 and b = 0, 12, 4: at TSP 600 halfway,
+  // a = 1.6e7, b = 8, so (1.6e7 * 1e-5 + 8) / 300 = 0.56; at TSP 1000 extrapolated, a = 2e7, b = 0
+  const LinearEnthalpyTurbineEfficiency<double, 3> le{{0.0, 400.0, 800.0}, {0.0, 1.4e7, 1.8e7}, {0.0, 12.0, 4.0}, 0.05,
+                                                      exhaust<double>()};
+  CHECK(le.efficiency_at_head(300.0, 600.0, 1e-5) == Approx(0.56).epsilon(1e-14));
+  CHECK(le.efficiency_at_head(300.0, 1000.0, 1e-5) == Approx(0.6666666666666667).epsilon(1e-14));
+  CHECK(le.efficiency_at(3.2608010215112584, 600.0, 1e-5) == Approx(0.56).epsilon(1e-12));
+  // no head: the lowest efficiency
+  CHECK(le.efficiency_at_head(0.0, 600.0, 1e-5) == 0.05);
+}
+
 TEMPLATE_TEST_CASE("model evaluations are finite and allocation-free for any input", "[turbo][robustness]", float, double) {
   using T = TestType;
   const auto ed = test::synthetic_extended_ellipse(3.5);

@@ -299,13 +299,13 @@ inline int count_points(const CompressorMap& map) {
   return FitResult<ExtendedEllipseCompressor<double>>{model, err};
 }
 
-/// Efficiency (3.19)-(3.20).
 /// Whether an extended ellipse holds together from normalised corrected speed `min_speed` to
 /// `max_speed`: its zero-slope line above its choke line, Pi_Z(n) > Pi_C(n), at every speed
-/// (checked at 500 speeds). A fit can follow every point of its map and still cross the two
+/// (checked at 501 evenly spaced speeds). A fit can follow every point of its map and still cross the two
 /// lines below the map's slowest speed line; there (3.18) falls from the choke flow to the
 /// floor of its shape and the flow jumps with the speed, so that an engine model built on it
-/// has no steady state at low turbo speed. An error names the speed where the lines cross.
+/// has no steady state at low turbo speed. An error names the lowest and the highest of the
+/// speeds checked where the lines are crossed.
 [[nodiscard]] inline std::optional<Error> check_extended_ellipse(const ExtendedEllipseCompressor<double>& model,
                                                                  double min_speed = 0.02, double max_speed = 1.0) {
   if (!(min_speed >= 0 && min_speed < max_speed) || !std::isfinite(max_speed))
@@ -322,10 +322,12 @@ inline int count_points(const CompressorMap& map) {
   if (!std::isnan(first))
     return make_error(Errc::invalid_argument, "check_extended_ellipse: the zero-slope line is not above the choke line "
                                               "(Pi_Z <= Pi_C) at normalised corrected speeds from " +
-                                                  std::to_string(first) + " to " + std::to_string(last));
+                                                  std::to_string(first) + " to " + std::to_string(last) +
+                                                  " (the lowest and the highest where it is not)");
   return std::nullopt;
 }
 
+/// Efficiency (3.19)-(3.20).
 [[nodiscard]] inline Expected<FitResult<CompressorEfficiency<double>>> fit_compressor_efficiency(const CompressorMap& map) {
   if (auto e = detail::check_compressor_map(map, "fit_compressor_efficiency")) return *e;
   std::vector<const CompressorMapPoint*> pts;

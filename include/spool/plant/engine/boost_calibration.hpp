@@ -29,7 +29,7 @@ struct LoadPoint {
   double boost_pressure, turbo_speed, air_flow, fuel_flow, air_per_rev;
 };
 
-template <class Engine>
+template <MeanValueEngineModel Engine>
 [[nodiscard]] Expected<LoadPoint> steady_state_at_load(const Engine& engine, double engine_speed, double air_per_rev,
                                                        double wastegate, double lambda = 1.0) {
   EngineInput u;
@@ -57,7 +57,7 @@ template <class Engine>
 }
 
 /// The steady states at each wastegate position of `positions` where the load is reachable.
-template <class Engine>
+template <MeanValueEngineModel Engine>
 [[nodiscard]] std::vector<LoadPoint> load_line(const Engine& engine, double engine_speed, double air_per_rev,
                                                const std::vector<double>& positions, double lambda = 1.0) {
   std::vector<LoadPoint> v;
@@ -85,7 +85,7 @@ template <class Engine>
 /// where that steady state has it (the turbo's own dynamics, as in the step tests of Table 5.1),
 /// unless `hold_load`, when a PI on the air flow moves it to keep the load (its own dynamics
 /// then enter the record).
-template <class Engine>
+template <MeanValueEngineModel Engine>
 [[nodiscard]] Expected<EngineRecord> wastegate_step_at_load(const Engine& engine, double engine_speed, double air_per_rev,
                                                             double from, double to, double before, double after,
                                                             double sample_time = 0.01, bool hold_load = false,

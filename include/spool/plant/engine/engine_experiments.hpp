@@ -14,7 +14,7 @@ namespace spool::plant {
 /// The wastegate position at which the steady state has `air_per_rev` kg of air per engine
 /// revolution, the rest of `u` held (bisection; the air falls as the wastegate opens). An error
 /// when the load is outside what the wastegate's travel gives.
-template <class Engine>
+template <MeanValueEngineModel Engine>
 [[nodiscard]] Expected<double> wastegate_for_air(const Engine& engine, EngineInput u, double air_per_rev) {
   const auto air_at = [&](double wastegate) -> Expected<double> {
     u.wastegate = wastegate;
@@ -41,7 +41,7 @@ struct EngineRecord {
   std::vector<double> t, throttle, wastegate, turbo_speed, boost_pressure, intake_pressure, air_flow;
 
   /// One sample: the simulator's state after a step under `u`.
-  template <class Engine>
+  template <MeanValueEngineModel Engine>
   void append(const BasicEngineSimulator<Engine>& sim, const EngineInput& u) {
     t.push_back(sim.time());
     throttle.push_back(u.throttle);
@@ -55,7 +55,7 @@ struct EngineRecord {
 
 /// From the steady state at `u`: `before` s as it is, then `change` applied to the input,
 /// `after` s more; each sample after advancing by `sample_time`.
-template <class Engine, class Change>
+template <MeanValueEngineModel Engine, class Change>
 [[nodiscard]] Expected<EngineRecord> step_record(const Engine& engine, EngineInput u, Change change, double before,
                                                  double after, double sample_time = 0.01) {
   auto op = steady_state(engine, u);

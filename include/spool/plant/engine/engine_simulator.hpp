@@ -13,7 +13,7 @@
 namespace spool::plant {
 
 /// `Engine`: a BasicMeanValueEngine with any choice of turbo models.
-template <class Engine>
+template <MeanValueEngineModel Engine>
 class BasicEngineSimulator {
  public:
   explicit BasicEngineSimulator(const Engine& engine, double step = 1e-3, int jacobian_interval = 10) noexcept

@@ -27,6 +27,7 @@
 #include <cmath>
 #include <concepts>
 #include <numbers>
+#include <type_traits>
 
 #include "spool/plant/engine/engine_parameters.hpp"
 #include "spool/plant/engine/restrictions.hpp"
@@ -85,7 +86,20 @@ concept EngineTurbineFlow = requires(const M& m, double pi, double tsp) {
 template <class M>
 concept EngineTurbineEfficiency = requires(const M& m, double head, double tsp, double tfp) {
   { m.efficiency_at_head(head, tsp, tfp) } -> std::convertible_to<double>;
-  { m.gas } -> std::convertible_to<Gas<double>>;
+  requires std::same_as<std::remove_cvref_t<decltype(m.gas)>, Gas<double>>;
+};
+
+/// What the simulator, the plant, the steady state and the experiments need of an engine model:
+/// a BasicMeanValueEngine with any choice of turbo models.
+template <class E>
+concept MeanValueEngineModel = requires(const E& e, const EngineState& x, const EngineInput& u, const PreparedEngineInput& pu) {
+  { e.parameters() } -> std::convertible_to<const EngineParameters&>;
+  { e.initial_state(u, 0.0) } -> std::same_as<EngineState>;
+  { e.prepare(u) } -> std::same_as<PreparedEngineInput>;
+  { e.with_wastegate(pu, 0.0) } -> std::same_as<PreparedEngineInput>;
+  { e.derivative(x, pu) } -> std::same_as<EngineState>;
+  { e.signals(x, u) } -> std::same_as<EngineSignals>;
+  { e.air_filter_flow(x, pu) } -> std::convertible_to<double>;
 };
 
 /// The turbocharger's models in the engine. The compressor's efficiency model is the one of
@@ -270,7 +284,8 @@ class BasicMeanValueEngine {
     s.t_engine_out = p_.exhaust_t0 + p_.exhaust_t1 * s.w_exhaust;
     const double we = std::max(s.w_exhaust, 1e-5);
     s.t_exhaust_manifold = ta + (s.t_engine_out - ta) * std::exp(-p_.exhaust_h * p_.exhaust_pipe_area / (we * p_.exhaust_cp));
-    // turbine (3.26), (3.33)-(3.34); wastegate in parallel
+    // turbine (3.22)-(3.23) through its flow and efficiency models (the VEP4 ones: (3.26),
+    // (3.33)-(3.34)); wastegate in parallel
     const double tem = s.t_exhaust_manifold;
     const double inv_sqrt_tem = 1.0 / std::sqrt(tem);
     s.turbine_ratio = pem / pt;
@@ -283,7 +298,7 @@ class BasicMeanValueEngine {
       tfp = turbine_.tfp(s.turbine_ratio, tsp);
     s.w_turbine = tfp * pem * inv_sqrt_tem;  // (3.22)
     const double head = expansion_head_per_kelvin_from_log(log_pi_t, turbine_eta_.gas);
-    if constexpr (requires { turbine_eta_.efficiency_at_bsr(head); }) {
+    if constexpr (requires { turbine_eta_.bsr_from_head(head, tsp); turbine_eta_.efficiency_at_bsr(head); }) {
       s.bsr = turbine_eta_.bsr_from_head(head, tsp);
       s.turbine_efficiency = s.turbine_ratio > 1.0 ? turbine_eta_.efficiency_at_bsr(s.bsr) : 0.0;
     } else {

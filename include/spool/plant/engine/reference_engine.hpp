@@ -29,7 +29,7 @@ struct ReferenceEngineOptions {
 };
 
 /// `Engine`: a BasicMeanValueEngine with any choice of turbo models.
-template <class Engine>
+template <MeanValueEngineModel Engine>
 class BasicReferenceEngine {
  public:
   using input = PlantInput;

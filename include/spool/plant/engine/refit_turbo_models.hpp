@@ -44,16 +44,27 @@ struct RefittedTurboModels {
   TurbineMap turbine_map;
 };
 
-template <std::size_t TurbineLines = 12>
-[[nodiscard]] Expected<RefittedTurboModels<TurbineLines>> refit_turbo_models(const MeanValueEngine& engine,
-                                                                             const RefitOptions& o = {}) {
+/// Any engine whose compressor is a basic ellipse (compressor_map_of() draws its map).
+template <std::size_t TurbineLines = 12, class T, class E>
+[[nodiscard]] Expected<RefittedTurboModels<TurbineLines>> refit_turbo_models(
+    const BasicMeanValueEngine<BasicEllipseCompressor<double>, T, E>& engine, const RefitOptions& o = {}) {
   static_assert(TurbineLines >= 2, "The turbine map needs at least two speed lines.");
   const std::string fn = "refit_turbo_models: ";
   const auto& p = engine.parameters();
-  if (o.compressor_lines < 2 || o.compressor_points < 4 || o.turbine_points < 3 || !(o.turbine_max_ratio > 1.1) ||
-      !(o.compressor_min_ratio > 1.0) || !(o.compressor_min_speed >= 0.0 && o.compressor_min_speed < 1.0) ||
-      !(o.full_load_exhaust_temperature > 0) || !(o.turbine_min_efficiency >= 0 && o.turbine_min_efficiency < 1))
-    return make_error(Errc::invalid_argument, fn + "the options are out of range (at least 2 lines of 4 points, Pi_t above 1.1)");
+  const auto bad = [&](const char* what) { return make_error(Errc::invalid_argument, fn + what); };
+  if (o.compressor_lines < 2) return bad("compressor_lines: at least two speed lines");
+  if (o.compressor_points < 4) return bad("compressor_points: at least four points per line");
+  if (!(o.compressor_min_ratio > 1.0) || !std::isfinite(o.compressor_min_ratio))
+    return bad("compressor_min_ratio: the choke end's pressure ratio must be above 1");
+  if (!(o.compressor_min_speed >= 0.0 && o.compressor_min_speed < 1.0))
+    return bad("compressor_min_speed: a normalised speed in [0, 1)");
+  if (o.turbine_points < 3) return bad("turbine_points: at least three pressure ratios per line");
+  if (!(o.turbine_max_ratio > 1.1) || !std::isfinite(o.turbine_max_ratio))
+    return bad("turbine_max_ratio: the highest pressure ratio must be above 1.1");
+  if (!(o.turbine_min_efficiency >= 0.0 && o.turbine_min_efficiency < 1.0))
+    return bad("turbine_min_efficiency: an efficiency in [0, 1)");
+  if (!(o.full_load_exhaust_temperature > 0.0) || !std::isfinite(o.full_load_exhaust_temperature))
+    return bad("full_load_exhaust_temperature: a temperature above 0 K");
   RefittedTurboModels<TurbineLines> r{};
   r.compressor_map = compressor_map_of(engine, p.turbo_speed_limit, o.compressor_lines, o.compressor_points + 1, o.compressor_min_ratio);
   // the top of the basic ellipse is a point of zero flow, which a measured map never has and
@@ -62,11 +73,12 @@ template <std::size_t TurbineLines = 12>
   auto compressor = fit_extended_ellipse(r.compressor_map);
   if (!compressor) return make_error(compressor.error().code, fn + compressor.error().message);
   if (auto e = check_extended_ellipse(compressor->model, o.compressor_min_speed))
-    return make_error(Errc::not_converged, fn + "the extended ellipse fitted to the compressor map cannot serve the engine: " +
-                                               e->message);
+    return make_error(e->code, fn + "the extended ellipse fitted to the compressor map cannot serve the engine: " + e->message);
   const double max_tsp = p.turbo_speed_limit / std::sqrt(o.full_load_exhaust_temperature);
-  r.turbine_map = turbine_map_of(engine, max_tsp, o.turbine_max_ratio, static_cast<int>(TurbineLines), o.turbine_points,
-                                 o.turbine_min_efficiency);
+  auto turbine_map = turbine_map_of(engine, max_tsp, o.turbine_max_ratio, static_cast<int>(TurbineLines), o.turbine_points,
+                                    o.turbine_min_efficiency);
+  if (!turbine_map) return make_error(turbine_map.error().code, fn + turbine_map.error().message);
+  r.turbine_map = *turbine_map;
   const Gas<double>& gas = engine.turbine_efficiency().gas;
   auto turbine = fit_restriction_turbine(r.turbine_map, gas);
   if (!turbine) return make_error(turbine.error().code, fn + turbine.error().message);

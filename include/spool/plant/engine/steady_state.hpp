@@ -36,7 +36,7 @@ struct SteadyStateOptions {
   double initial_turbo_speed = 5000.0;  ///< rad/s
 };
 
-template <class Engine>
+template <MeanValueEngineModel Engine>
 [[nodiscard]] Expected<EngineOperatingPoint> steady_state(const Engine& engine, const EngineInput& u,
                                                           const SteadyStateOptions& o = {}) {
   const EngineState scale = engine_state_scale();

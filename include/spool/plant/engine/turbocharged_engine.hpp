@@ -114,7 +114,7 @@ class EngineSensors {
 }
 
 /// The true values of what the sensors measure, from the engine's state and prepared input.
-template <class Engine>
+template <MeanValueEngineModel Engine>
 [[nodiscard]] EngineMeasurements sensed_signals(const Engine& engine, const EngineState& x, const PreparedEngineInput& u,
                                                 double valve_position) noexcept {
   return {valve_position, x[w_tc], engine.air_filter_flow(x, u), u.p_amb, u.t_amb, x[p_ic], x[p_im]};
@@ -138,7 +138,7 @@ struct TurbochargedEngineOptions {
 };
 
 /// `Engine`: a BasicMeanValueEngine with any choice of turbo models.
-template <class Engine>
+template <MeanValueEngineModel Engine>
 class BasicTurbochargedEngine {
  public:
   using input = PlantInput;

@@ -33,7 +33,7 @@ struct ValidationBenchResult {
 
 /// Holds `air_flow` (kg/s, at the compressor, where the air-mass sensor is) and `turbo_speed`
 /// (rad/s) for `duration`, from the engine at `u` with the wastegate open.
-template <class Engine>
+template <MeanValueEngineModel Engine>
 [[nodiscard]] Expected<ValidationBenchResult> run_validation_bench(const Engine& engine, EngineInput u, double air_flow,
                                                                    double turbo_speed, double duration,
                                                                    const ValidationBenchOptions& o = {}) {
