@@ -34,29 +34,12 @@ using FittedFlowEngine = BasicMeanValueEngine<ExtendedEllipseCompressor<double>,
 
 FittedEngine fitted_engine() { return FittedEngine(vep4(), refitted().models); }
 FittedFlowEngine fitted_flow_engine() {
-  const MeanValueEngine vep4_engine;
   const auto& m = refitted().models;
-  return FittedFlowEngine(vep4(), {m.compressor, m.compressor_efficiency, m.turbine, vep4_engine.turbine_efficiency()});
+  return FittedFlowEngine(vep4(), {m.compressor, m.compressor_efficiency, m.turbine, turbo_models_of(vep4()).turbine_efficiency});
 }
 
-EngineInput input(double rpm, double throttle, double wastegate) {
-  EngineInput u;
-  u.engine_speed = rpm * rpm_to_rad;
-  u.throttle = throttle;
-  u.wastegate = wastegate;
-  return u;
-}
-
-/// f(u) at each of the 40 points of the steady-state grid of engine_test.cpp.
-template <class F>
-void over_grid(F f) {
-  for (double rpm : {1500.0, 2000.0, 3000.0, 4000.0, 5000.0})
-    for (double throttle : {15.0, 30.0, 60.0, 100.0})
-      for (double wastegate : {1.0, 0.3}) {
-        INFO(rpm << " rpm, throttle " << throttle << " %, wastegate " << wastegate);
-        f(input(rpm, throttle, wastegate));
-      }
-}
+using spool::test::operating_input;
+using spool::test::over_steady_state_grid;
 }  // namespace
 
 TEST_CASE("an extended ellipse whose zero-slope line falls below its choke line is refused, with the speeds named",
@@ -80,7 +63,7 @@ TEST_CASE("an extended ellipse whose zero-slope line falls below its choke line 
 
 TEST_CASE("the maps drawn from the engine are what the engine does at their points", "[plant][engine][models]") {
   const MeanValueEngine engine;
-  EngineInput u = input(3000.0, 100.0, 0.3);
+  EngineInput u = operating_input(3000.0, 100.0, 0.3);
   // the compressor map at its reference conditions (100 kPa, 298 K): the engine with its
   // compressor inlet there
   u.ambient_temperature = 298.0;
@@ -147,7 +130,7 @@ TEST_CASE("the VEP4 engine over other turbo models fitted to its own maps", "[pl
   SECTION("with other turbo models the engine's signals are those models' own evaluations") {
     const FittedEngine engine = fitted_engine();
     const auto& m = refitted().models;
-    const EngineInput u = input(3000.0, 100.0, 0.3);
+    const EngineInput u = operating_input(3000.0, 100.0, 0.3);
     for (double speed : {3000.0, 9000.0, 15000.0, 21000.0})
       for (double pc : {105e3, 150e3, 200e3})
         for (double pem_ratio : {1.2, 1.6, 2.4}) {
@@ -187,7 +170,7 @@ TEST_CASE("the VEP4 engine over other turbo models fitted to its own maps", "[pl
     const MeanValueEngine vep4_engine;
     const FittedFlowEngine engine = fitted_flow_engine();
     int boosting = 0;
-    over_grid([&](const EngineInput& u) {
+    over_steady_state_grid([&](const EngineInput& u) {
       const auto a = steady_state(vep4_engine, u);
       const auto b = steady_state(engine, u);
       REQUIRE(a);
@@ -208,7 +191,7 @@ TEST_CASE("the VEP4 engine over other turbo models fitted to its own maps", "[pl
     const FittedEngine engine = fitted_engine();
     const auto& p = engine.parameters();
     int points = 0;
-    over_grid([&](const EngineInput& u) {
+    over_steady_state_grid([&](const EngineInput& u) {
       const auto op = steady_state(engine, u);
       REQUIRE(op);
       const auto& x = op->state;
@@ -224,7 +207,7 @@ TEST_CASE("the VEP4 engine over other turbo models fitted to its own maps", "[pl
   }
   SECTION("the closed-loop plant over other turbo models is finite for any input and allocation-free") {
     const FittedEngine engine = fitted_engine();
-    const auto op = steady_state(engine, input(3000.0, 100.0, 0.3)).value();
+    const auto op = steady_state(engine, operating_input(3000.0, 100.0, 0.3)).value();
     BasicTurbochargedEngine<FittedEngine> plant(engine);
     PlantInput u;
     u.engine_speed = 3000.0 * rpm_to_rad;

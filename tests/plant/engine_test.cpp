@@ -76,37 +76,30 @@ TEST_CASE("steady states from 1500 to 5000 rpm, part to full load, conserve mass
   const MeanValueEngine eng;
   const auto& p = eng.parameters();
   int points = 0;
-  for (double rpm : {1500.0, 2000.0, 3000.0, 4000.0, 5000.0})
-    for (double throttle : {15.0, 30.0, 60.0, 100.0})
-      for (double wastegate : {1.0, 0.3}) {
-        EngineInput u;
-        u.engine_speed = rpm * std::numbers::pi / 30;
-        u.throttle = throttle;
-        u.wastegate = wastegate;
-        const auto op = steady_state(eng, u);
-        INFO(rpm << " rpm, throttle " << throttle << " %, wastegate " << wastegate);
-        REQUIRE(op);
-        const auto& x = op->state;
-        const auto& s = op->signals;
-        ++points;
-        // mass: every junction of the air path balances within 0.1 %; pressures: each
-        // restriction drops pressure in the direction of the flow
-        spool::test::check_mass_and_pressures(*op, u);
-        CHECK(s.w_exhaust == Approx(s.w_cylinder_air * (1 + 1 / p.stoichiometric_afr)).epsilon(1e-12));
-        // the turbo below its speed limit, the compressor inside the VEP4 map's range
-        CHECK(x[w_tc] < p.turbo_speed_limit);
-        CHECK(s.compressor_ratio < 3.5885);
-        CHECK(s.w_compressor * std::sqrt(u.ambient_temperature / 298.0) / (x[p_af] / 101300.0) < 0.2085);
-        CHECK(x[w_tc] * 30 / std::numbers::pi * std::sqrt(298.0 / u.ambient_temperature) < 203718.0);
-        // plausible for a 2.0 L engine
-        CHECK(s.volumetric_efficiency > 0.6);
-        CHECK(s.volumetric_efficiency < 1.05);
-        CHECK(s.t_exhaust_manifold > 900.0);
-        CHECK(s.t_exhaust_manifold < 1300.0);
-        const double bmep = 4 * std::numbers::pi * s.torque / p.displacement;
-        CHECK(bmep < 25e5);
-        if (throttle >= 30.0) CHECK(s.torque > 0.0);
-      }
+  spool::test::over_steady_state_grid([&](const EngineInput& u) {
+    const auto op = steady_state(eng, u);
+    REQUIRE(op);
+    const auto& x = op->state;
+    const auto& s = op->signals;
+    ++points;
+    // mass: every junction of the air path balances within 0.1 %; pressures: each
+    // restriction drops pressure in the direction of the flow
+    spool::test::check_mass_and_pressures(*op, u);
+    CHECK(s.w_exhaust == Approx(s.w_cylinder_air * (1 + 1 / p.stoichiometric_afr)).epsilon(1e-12));
+    // the turbo below its speed limit, the compressor inside the VEP4 map's range
+    CHECK(x[w_tc] < p.turbo_speed_limit);
+    CHECK(s.compressor_ratio < 3.5885);
+    CHECK(s.w_compressor * std::sqrt(u.ambient_temperature / 298.0) / (x[p_af] / 101300.0) < 0.2085);
+    CHECK(x[w_tc] * 30 / std::numbers::pi * std::sqrt(298.0 / u.ambient_temperature) < 203718.0);
+    // plausible for a 2.0 L engine
+    CHECK(s.volumetric_efficiency > 0.6);
+    CHECK(s.volumetric_efficiency < 1.05);
+    CHECK(s.t_exhaust_manifold > 900.0);
+    CHECK(s.t_exhaust_manifold < 1300.0);
+    const double bmep = 4 * std::numbers::pi * s.torque / p.displacement;
+    CHECK(bmep < 25e5);
+    if (u.throttle >= 30.0) CHECK(s.torque > 0.0);
+  });
   CHECK(points == 40);
 }
 

@@ -116,13 +116,10 @@ using Vep4TurboModels = TurboModels<BasicEllipseCompressor<double>, SquareRootTu
 
 /// The models of a parameter struct: basic ellipse (3.10)-(3.11), square root (3.26), blade
 /// speed ratio (3.33)-(3.34), and the compressor efficiency (3.19)-(3.20).
-[[nodiscard]] inline CompressorEfficiency<double> compressor_efficiency_of(const EngineParameters& p) noexcept {
-  return {p.compressor_eta_flow, p.compressor_eta_ratio, p.compressor_eta_max, p.compressor_eta_min,
-          p.compressor_q11,      p.compressor_q12,       p.compressor_q22};
-}
 [[nodiscard]] inline Vep4TurboModels turbo_models_of(const EngineParameters& p) noexcept {
   return {{p.compressor_k1, p.compressor_k2, units::metres(p.compressor_diameter), Gas<double>{p.air_gamma, units::J_per_kgK(p.air_R)}},
-          compressor_efficiency_of(p),
+          {p.compressor_eta_flow, p.compressor_eta_ratio, p.compressor_eta_max, p.compressor_eta_min, p.compressor_q11,
+           p.compressor_q12, p.compressor_q22},
           {p.turbine_k0, p.turbine_k1},
           {p.turbine_eta_max, p.turbine_bsr_opt, units::metres(p.turbine_diameter / 2), p.turbine_eta_min,
            Gas<double>{p.exhaust_gamma, units::J_per_kgK(p.exhaust_R)}}};
