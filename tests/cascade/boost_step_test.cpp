@@ -67,3 +67,62 @@ TEST_CASE("run_boost_step names bad experiments", "[sim][boost_step]") {
   REQUIRE_FALSE(r);
   CHECK_THAT(r.error().message, Catch::Contains("rising step"));
 }
+
+namespace {
+// The servo of the experiments, designed for the plant's own actuator.
+WastegateServo<double> plant_servo(const sim::BoostStepOptions& o) {
+  const auto& a = o.plant.actuator;
+  return design_wastegate_servo<double>(ActuatorMotor{a.gain, units::seconds(a.time_constant), units::seconds(a.delay)}, {}).value();
+}
+double boost_at(const sim::Trace& tr, double t) {
+  const auto ts = tr.column("t"), p = tr.column("boost");
+  for (std::size_t i = 0; i < ts.size(); ++i)
+    if (ts[i] >= t - 1e-9) return p[i];
+  return NAN;
+}
+}  // namespace
+
+TEST_CASE("the physical limit starts from the first request, whatever position it is given to start its search", "[sim][boost_step][limit]") {
+  const plant::MeanValueEngine engine;
+  sim::BoostStepOptions o;
+  o.engine_speed_rpm = 3000;
+  o.air_per_rev = 0;  // wide open
+  o.boost_before = 120e3;
+  o.boost_after = 160e3;
+  const auto servo = plant_servo(o);
+  for (double guess : {0.1, 0.35, 0.7}) {
+    CAPTURE(guess);
+    auto r = sim::run_physical_limit(engine, servo, guess, o);
+    REQUIRE(r);
+    // p_ic at the last sample before the step: the first request, to 0.2 % of the step
+    CHECK(boost_at(r->trace, r->step_time - 1e-3) == Approx(120e3).margin(80.0));
+    // the trace ends where p_ic first reaches the target, with the wastegate requested shut from the step on
+    const auto t = r->trace.column("t"), p = r->trace.column("boost"), x = r->trace.column("wastegate_request");
+    CHECK(p.back() >= 160e3);
+    CHECK(p[p.size() - 2] < 160e3);
+    double t90 = NAN;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (t[i] > r->step_time + 1e-9) CHECK(x[i] == 0.0);
+      if (t[i] >= r->step_time && std::isnan(t90) && p[i] >= 156e3) t90 = t[i] - r->step_time;
+    }
+    CHECK(r->metrics.rise_time_90 == Approx(t90));
+  }
+}
+
+TEST_CASE("the physical limit names a first request no held position gives, and a bad start", "[sim][boost_step][limit]") {
+  const plant::MeanValueEngine engine;
+  sim::BoostStepOptions o;
+  o.engine_speed_rpm = 3000;
+  o.air_per_rev = 0;
+  o.boost_before = 400e3;  // above what the shut wastegate gives at 3000 rpm
+  o.boost_after = 420e3;
+  const auto servo = plant_servo(o);
+  auto r = sim::run_physical_limit(engine, servo, 0.2, o);
+  REQUIRE_FALSE(r);
+  CHECK_THAT(r.error().message, Catch::Contains("no held wastegate position gives 400"));
+  o.boost_before = 120e3;
+  o.boost_after = 160e3;
+  r = sim::run_physical_limit(engine, servo, 1.5, o);
+  REQUIRE_FALSE(r);
+  CHECK_THAT(r.error().message, Catch::Contains("starting position must be in [0, 1]"));
+}

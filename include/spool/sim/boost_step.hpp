@@ -8,9 +8,9 @@
 //   step:    the request jumps from boost_before to boost_after
 //   figures: from the true p_ic (not its sensor), see BoostStepMetrics
 //
-// The physical limit is the same step with the wastegate shut at the step instant and held
-// shut (the servo's set point 0) until the target is reached: the 90 % time no controller
-// driving this wastegate through this servo can beat. Design time (simulation).
+// The physical limit is the same step, from the same boost, with the wastegate shut at the step
+// instant and held shut (the servo's set point 0) until the target is reached: the 90 % time no
+// controller driving this wastegate through this servo can beat. Design time (simulation).
 #pragma once
 
 #include <algorithm>
@@ -245,41 +245,122 @@ template <class Controller>
   return res;
 }
 
-/// The physical limit: the servo holds the wastegate at `position_before` (the steady
-/// position for boost_before at this load, e.g. wastegate_for_boost()) through the settling
-/// phase; at the step it is given the set point 0 (shut) and holds it until p_ic reaches the
-/// target. The result's trace ends there; its rise_time_90 is the limit. It depends on the
-/// plant, the servo and the operating point only, not on a boost controller.
+namespace detail {
+/// One run of the limit's experiment: the servo holds `position` through the settling phase,
+/// then the set point 0 until p_ic reaches the target (or `settle_only`: the run ends at the
+/// step instant). Its trace, and p_ic at the step instant in `boost_at_step`.
 template <class Servo>
-[[nodiscard]] Expected<BoostStepResult> run_physical_limit(const plant::MeanValueEngine& engine, Servo servo, double position_before,
-                                                           const BoostStepOptions& o) {
-  using T = typename Servo::scalar;
-  const std::string fn = "run_physical_limit: ";
-  if (!(o.boost_after > o.boost_before)) return make_error(Errc::invalid_argument, fn + "the physical limit is for a rising step");
-  auto rig = detail::make_rig(engine, o);
-  if (!rig) return make_error(rig.error().code, fn + rig.error().message);
+Expected<BoostStepResult> limit_run(const plant::MeanValueEngine& engine, Servo servo, double position, const BoostStepOptions& o,
+                                    bool settle_only, double& boost_at_step) {
+  auto rig = make_rig(engine, o);
+  if (!rig) return make_error(rig.error().code, rig.error().message);
   auto& p = rig->plant;
   auto& throttle = rig->throttle;
   const long n_settle = std::lround(o.settle / 1e-3), n_max = n_settle + std::lround(std::max(o.after, 5.0) / 1e-3);
   BoostStepResult res;
   res.step_time = static_cast<double>(n_settle) * 1e-3;
-  res.trace.names = detail::trace_names();
+  res.trace.names = trace_names();
   for (long k = 0; k < n_max; ++k) {
     const bool after = k >= n_settle;
-    const double position = after ? 0.0 : position_before;
+    const double x = after ? 0.0 : position;
     const auto& m = p.measurements();
-    const auto y = servo.step({units::Ratio<T>::from_value(static_cast<T>(position)), static_cast<T>(m.wastegate_position)});
+    const auto y = servo.step({units::Ratio<typename Servo::scalar>::from_value(static_cast<typename Servo::scalar>(x)),
+                               static_cast<typename Servo::scalar>(m.wastegate_position)});
     const plant::PlantInput u = throttle.input(m, static_cast<double>(y.duty), y.mode == ServoMode::searching);
     p.advance(u, 1e-3);
-    detail::record(res.trace, p, after ? o.boost_after : o.boost_before, NAN, position, u);
+    record(res.trace, p, after ? o.boost_after : o.boost_before, NAN, x, u);
+    if (k + 1 == n_settle) {
+      if (servo.mode() != ServoMode::running)
+        return make_error(Errc::not_converged, "the servo has not finished its start-up search when the request steps");
+      boost_at_step = p.engine_state()[plant::p_ic];
+      if (settle_only) return res;
+    }
     if (after && p.engine_state()[plant::p_ic] >= o.boost_after) break;
-    if (k + 1 == n_settle && servo.mode() != ServoMode::running)
-      return make_error(Errc::not_converged, fn + "the servo has not finished its start-up search when the request steps");
   }
-  if (res.trace.column("boost").back() < o.boost_after)
+  return res;
+}
+}  // namespace detail
+
+/// The physical limit: the servo holds the wastegate still through the settling phase, at the
+/// position that gives p_ic = boost_before at the step instant; at the step it is given the set
+/// point 0 (shut) and holds it until p_ic reaches the target. The result's trace ends there; its
+/// rise_time_90 is the limit. It depends on the plant, the servo and the operating point only,
+/// not on a boost controller.
+///
+/// `position_guess` is where the search for that position starts (the steady position for
+/// boost_before at this load, e.g. wastegate_for_boost()). The search brackets the position and
+/// then runs the Illinois regula falsi on the settling run, to 0.2 % of the step. The guess alone,
+/// held by the servo on this plant (its exhaust force, its throttle loop), missed by several kPa:
+/// 116.6 kPa for 120 kPa at 3000 rpm wide open, 164.9 kPa for 160 kPa at 3000 rpm and 1.59 g/rev.
+/// A limit that starts nearer its target is faster than the step it stands for.
+template <class Servo>
+[[nodiscard]] Expected<BoostStepResult> run_physical_limit(const plant::MeanValueEngine& engine, const Servo& servo, double position_guess,
+                                                           const BoostStepOptions& o) {
+  const std::string fn = "run_physical_limit: ";
+  if (!(o.boost_after > o.boost_before)) return make_error(Errc::invalid_argument, fn + "the physical limit is for a rising step");
+  if (!(position_guess >= 0 && position_guess <= 1))
+    return make_error(Errc::invalid_argument, fn + "the starting position must be in [0, 1] (0 shut, 1 open)");
+  const double tolerance = 2e-3 * (o.boost_after - o.boost_before);
+  // the boost at the step instant for a held position, minus the first request
+  std::string failure;
+  auto miss = [&](double x, double& d) -> bool {
+    double b = NAN;
+    auto r = detail::limit_run(engine, servo, x, o, true, b);
+    if (!r) {
+      failure = r.error().message;
+      return false;
+    }
+    d = b - o.boost_before;
+    return std::isfinite(d);
+  };
+  // bracket the position (more open, x larger, gives less boost), then Illinois regula falsi
+  double x0 = position_guess, d0 = NAN;
+  const auto failed = [&] { return make_error(Errc::not_converged, fn + (failure.empty() ? "the settling run is not finite" : failure)); };
+  if (!miss(x0, d0)) return failed();
+  double x1 = x0, d1 = d0;
+  for (double step = 0.05; std::abs(d0) > tolerance && (d1 > 0) == (d0 > 0);) {
+    const double bound = d0 > 0 ? 1.0 : 0.0;
+    if (x1 == bound)
+      return make_error(Errc::not_converged, fn + "no held wastegate position gives " + std::to_string(o.boost_before / 1e3) +
+                                                 " kPa at the step (at " + (bound > 0 ? "open" : "shut") + ": " +
+                                                 std::to_string((o.boost_before + d1) / 1e3) + " kPa)");
+    x0 = x1;
+    d0 = d1;
+    x1 = std::clamp(x1 + (d0 > 0 ? step : -step), 0.0, 1.0);
+    step *= 2;
+    if (!miss(x1, d1)) return failed();
+  }
+  int side = 0;
+  for (int i = 0; i < 40 && std::abs(d0) > tolerance && std::abs(d1) > tolerance; ++i) {
+    const double x = (x0 * d1 - x1 * d0) / (d1 - d0);
+    double d = NAN;
+    if (!miss(x, d)) return failed();
+    if ((d > 0) == (d1 > 0)) {
+      x1 = x;
+      d1 = d;
+      if (side == -1) d0 /= 2;
+      side = -1;
+    } else {
+      x0 = x;
+      d0 = d;
+      if (side == 1) d1 /= 2;
+      side = 1;
+    }
+  }
+  if (std::abs(d1) < std::abs(d0)) {
+    x0 = x1;
+    d0 = d1;
+  }
+  if (!(std::abs(d0) <= tolerance))
+    return make_error(Errc::not_converged, fn + "the held position for " + std::to_string(o.boost_before / 1e3) +
+                                               " kPa was not found to 0.2 % of the step");
+  double b = NAN;
+  auto res = detail::limit_run(engine, servo, x0, o, false, b);
+  if (!res) return make_error(res.error().code, fn + res.error().message);
+  if (res->trace.column("boost").back() < o.boost_after)
     return make_error(Errc::invalid_argument, fn + "the target " + std::to_string(o.boost_after / 1e3) +
                                                   " kPa is out of reach with the wastegate shut at this speed and load");
-  res.metrics = boost_step_metrics(res.trace, res.step_time, o.boost_before, o.boost_after);
+  res->metrics = boost_step_metrics(res->trace, res->step_time, o.boost_before, o.boost_after);
   return res;
 }
 
