@@ -122,7 +122,8 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
                 d.boost.model.K, d.boost.model.T, d.boost.fit_percent);
   }
 
-  // the physical limit, through the same servo from the steady position for the first request
+  // the physical limit, through the same servo; the load line's steady position for the first
+  // request is where the search for the position that holds it starts
   const auto line = plant::load_line(engine, o.engine_speed_rpm * std::numbers::pi / 30.0, o.air_per_rev, co.positions);
   const double x_before = plant::wastegate_for_boost(line, o.boost_before);
   auto servo = design_wastegate_servo<double>(cal->models().actuator, tuning.servo);

@@ -54,8 +54,17 @@ target_compile_definitions(spool_tests PRIVATE SPOOL_DATA_DIR="${PROJECT_SOURCE_
 # The design functions compiled once, in the unit above (with the tests' own options).
 target_compile_definitions(spool_tests PRIVATE SPOOL_EXTERN_DESIGN)
 set_source_files_properties(${SPOOL_COMPILED_DESIGN_SOURCE} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-# Every test translation unit sees Eigen's allocation check routed to the guard.
-target_compile_options(spool_tests PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/support/eigen_config.hpp)
+# Every test translation unit sees Eigen's allocation check routed to the guard, first: as the
+# first header of the precompiled one, which holds the third-party headers every unit parses
+# (about 3 s of each unit's compile, docs/building.md "Compile time"). The units that cannot take
+# it (Catch's main defines its configuration first; the design unit is shared with no PCH in the
+# other targets) include the configuration themselves.
+target_precompile_headers(spool_tests PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/support/eigen_config.hpp
+  <catch2/catch.hpp> <Eigen/Dense> <unsupported/Eigen/MatrixFunctions>
+  <boost/units/quantity.hpp> <boost/units/systems/si.hpp> <boost/units/cmath.hpp>)
+set_source_files_properties(support/catch_main.cpp ${SPOOL_COMPILED_DESIGN_SOURCE} TARGET_DIRECTORY spool_tests PROPERTIES
+  SKIP_PRECOMPILE_HEADERS ON COMPILE_OPTIONS "-include;${CMAKE_CURRENT_SOURCE_DIR}/support/eigen_config.hpp")
 spool_warnings(spool_tests)
 catch_discover_tests(spool_tests TEST_PREFIX "unit.")
 

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <vector>
 
 using namespace spool;
 
@@ -90,39 +91,58 @@ TEST_CASE("the physical limit starts from the first request, whatever position i
   o.boost_before = 120e3;
   o.boost_after = 160e3;
   const auto servo = plant_servo(o);
-  for (double guess : {0.1, 0.35, 0.7}) {
+  std::vector<double> t90;
+  for (double guess : {0.0, 0.1, 0.35, 0.7, 1.0}) {
     CAPTURE(guess);
     auto r = sim::run_physical_limit(engine, servo, guess, o);
     REQUIRE(r);
-    // p_ic at the last sample before the step: the first request, to 0.2 % of the step
-    CHECK(boost_at(r->trace, r->step_time - 1e-3) == Approx(120e3).margin(80.0));
-    // the trace ends where p_ic first reaches the target, with the wastegate requested shut from the step on
-    const auto t = r->trace.column("t"), p = r->trace.column("boost"), x = r->trace.column("wastegate_request");
+    // the last row before the request steps (recorded at the step instant, the position still
+    // held): p_ic is the first request, to 0.2 % of the step
+    CHECK(boost_at(r->trace, r->step_time) == Approx(120e3).margin(80.0));
+    // the trace ends where p_ic first reaches the target, the valve within 2 % of its travel of
+    // the seat by then (the servo lands it softly, against the exhaust force)
+    const auto p = r->trace.column("boost"), x = r->trace.column("wastegate");
     CHECK(p.back() >= 160e3);
     CHECK(p[p.size() - 2] < 160e3);
-    double t90 = NAN;
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      if (t[i] > r->step_time + 1e-9) CHECK(x[i] == 0.0);
-      if (t[i] >= r->step_time && std::isnan(t90) && p[i] >= 156e3) t90 = t[i] - r->step_time;
-    }
-    CHECK(r->metrics.rise_time_90 == Approx(t90));
+    CHECK(std::abs(x.back()) < 0.02);
+    t90.push_back(r->metrics.rise_time_90);
   }
+  // the same step whatever the guess: 80 Pa at the start is a fraction of a millisecond of the
+  // rise (40 kPa in about 0.23 s)
+  for (double t : t90) CHECK(t == Approx(t90.front()).margin(2e-3));
 }
 
-TEST_CASE("the physical limit names a first request no held position gives, and a bad start", "[sim][boost_step][limit]") {
+TEST_CASE("the physical limit names a first request no held position gives, and bad options", "[sim][boost_step][limit]") {
   const plant::MeanValueEngine engine;
   sim::BoostStepOptions o;
   o.engine_speed_rpm = 3000;
   o.air_per_rev = 0;
-  o.boost_before = 400e3;  // above what the shut wastegate gives at 3000 rpm
-  o.boost_after = 420e3;
   const auto servo = plant_servo(o);
+  // above what the shut wastegate gives at 3000 rpm, and below what the open one gives
+  o.boost_before = 400e3;
+  o.boost_after = 420e3;
   auto r = sim::run_physical_limit(engine, servo, 0.2, o);
   REQUIRE_FALSE(r);
-  CHECK_THAT(r.error().message, Catch::Contains("no held wastegate position gives 400"));
-  o.boost_before = 120e3;
+  CHECK(r.error().code == Errc::not_converged);
+  CHECK_THAT(r.error().message, Catch::Contains("no held wastegate position gives 400.0 kPa") && Catch::Contains("(shut: "));
+  o.boost_before = 90e3;
   o.boost_after = 160e3;
+  r = sim::run_physical_limit(engine, servo, 0.2, o);
+  REQUIRE_FALSE(r);
+  CHECK_THAT(r.error().message, Catch::Contains("no held wastegate position gives 90.0 kPa") && Catch::Contains("(open: "));
+  o.boost_before = 120e3;
   r = sim::run_physical_limit(engine, servo, 1.5, o);
   REQUIRE_FALSE(r);
   CHECK_THAT(r.error().message, Catch::Contains("starting position must be in [0, 1]"));
+  o.settle = 0.0;
+  r = sim::run_physical_limit(engine, servo, 0.2, o);
+  REQUIRE_FALSE(r);
+  CHECK_THAT(r.error().message, Catch::Contains("settling time"));
+  // the rig's own error keeps its code
+  o.settle = 5.0;
+  o.throttle_period = units::ms(0.1);
+  r = sim::run_physical_limit(engine, servo, 0.2, o);
+  REQUIRE_FALSE(r);
+  CHECK(r.error().code == Errc::invalid_argument);
+  CHECK_THAT(r.error().message, Catch::Contains("throttle period"));
 }

@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -288,77 +289,95 @@ Expected<BoostStepResult> limit_run(const plant::MeanValueEngine& engine, Servo 
 /// not on a boost controller.
 ///
 /// `position_guess` is where the search for that position starts (the steady position for
-/// boost_before at this load, e.g. wastegate_for_boost()). The search brackets the position and
-/// then runs the Illinois regula falsi on the settling run, to 0.2 % of the step. The guess alone,
-/// held by the servo on this plant (its exhaust force, its throttle loop), missed by several kPa:
-/// 116.6 kPa for 120 kPa at 3000 rpm wide open, 164.9 kPa for 160 kPa at 3000 rpm and 1.59 g/rev.
-/// A limit that starts nearer its target is faster than the step it stands for.
+/// boost_before at this load, e.g. wastegate_for_boost()). The guess alone, held by the servo on
+/// this plant (its exhaust force, its throttle loop), can miss the request by several kPa, and a
+/// limit that starts off its request is a different step. The search brackets the position and
+/// then runs the Illinois regula falsi on the settling run until the boost at the step instant is
+/// within 0.2 % of the step of the request.
 template <class Servo>
 [[nodiscard]] Expected<BoostStepResult> run_physical_limit(const plant::MeanValueEngine& engine, const Servo& servo, double position_guess,
                                                            const BoostStepOptions& o) {
   const std::string fn = "run_physical_limit: ";
+  const auto kpa = [](double pa) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.1f", pa / 1e3);
+    return std::string(text);
+  };
   if (!(o.boost_after > o.boost_before)) return make_error(Errc::invalid_argument, fn + "the physical limit is for a rising step");
+  if (!(o.settle >= 1e-3) || !std::isfinite(o.settle))
+    return make_error(Errc::invalid_argument, fn + "the settling time must be finite and at least one 1 ms step");
   if (!(position_guess >= 0 && position_guess <= 1))
     return make_error(Errc::invalid_argument, fn + "the starting position must be in [0, 1] (0 shut, 1 open)");
   const double tolerance = 2e-3 * (o.boost_after - o.boost_before);
-  // the boost at the step instant for a held position, minus the first request
-  std::string failure;
-  auto miss = [&](double x, double& d) -> bool {
+  Error failure{Errc::not_converged, "the settling run's boost is not finite"};
+  // the boost at the step instant with the wastegate held at x, minus the first request; NaN if
+  // the run fails (its error in `failure`)
+  auto miss = [&](double x) {
     double b = NAN;
     auto r = detail::limit_run(engine, servo, x, o, true, b);
-    if (!r) {
-      failure = r.error().message;
-      return false;
-    }
-    d = b - o.boost_before;
-    return std::isfinite(d);
+    if (!r) failure = r.error();
+    return r ? b - o.boost_before : NAN;
   };
-  // bracket the position (more open, x larger, gives less boost), then Illinois regula falsi
-  double x0 = position_guess, d0 = NAN;
-  const auto failed = [&] { return make_error(Errc::not_converged, fn + (failure.empty() ? "the settling run is not finite" : failure)); };
-  if (!miss(x0, d0)) return failed();
-  double x1 = x0, d1 = d0;
-  for (double step = 0.05; std::abs(d0) > tolerance && (d1 > 0) == (d0 > 0);) {
-    const double bound = d0 > 0 ? 1.0 : 0.0;
-    if (x1 == bound)
-      return make_error(Errc::not_converged, fn + "no held wastegate position gives " + std::to_string(o.boost_before / 1e3) +
-                                                 " kPa at the step (at " + (bound > 0 ? "open" : "shut") + ": " +
-                                                 std::to_string((o.boost_before + d1) / 1e3) + " kPa)");
-    x0 = x1;
-    d0 = d1;
-    x1 = std::clamp(x1 + (d0 > 0 ? step : -step), 0.0, 1.0);
-    step *= 2;
-    if (!miss(x1, d1)) return failed();
+  auto failed = [&] { return make_error(failure.code, fn + failure.message); };
+  double best = position_guess, d_best = miss(best);
+  if (!std::isfinite(d_best)) return failed();
+  // more open (x larger) gives less boost: the bracket [lo, hi] has d(lo) > 0 > d(hi)
+  double lo = best, d_lo = d_best, hi = best, d_hi = d_best;
+  for (double step = 0.05; std::abs(d_best) > tolerance && !(d_lo > 0 && d_hi < 0); step *= 2) {
+    const bool open_more = d_best > 0;
+    const double from = open_more ? hi : lo, x = std::clamp(from + (open_more ? step : -step), 0.0, 1.0);
+    if (x == from)
+      return make_error(Errc::not_converged, fn + "no held wastegate position gives " + kpa(o.boost_before) +
+                                                 " kPa at the step (" + (open_more ? "open: " : "shut: ") +
+                                                 kpa(o.boost_before + (open_more ? d_hi : d_lo)) + " kPa)");
+    const double d = miss(x);
+    if (!std::isfinite(d)) return failed();
+    if (open_more ? d > 0 : d < 0) {  // not across yet: both ends move
+      lo = hi = x;
+      d_lo = d_hi = d;
+    } else if (open_more) {
+      hi = x;
+      d_hi = d;
+    } else {
+      lo = x;
+      d_lo = d;
+    }
+    if (std::abs(d) < std::abs(d_best) || (open_more ? d > 0 : d < 0)) {
+      best = x;
+      d_best = d;
+    }
   }
   int side = 0;
-  for (int i = 0; i < 40 && std::abs(d0) > tolerance && std::abs(d1) > tolerance; ++i) {
-    const double x = (x0 * d1 - x1 * d0) / (d1 - d0);
-    double d = NAN;
-    if (!miss(x, d)) return failed();
-    if ((d > 0) == (d1 > 0)) {
-      x1 = x;
-      d1 = d;
-      if (side == -1) d0 /= 2;
-      side = -1;
-    } else {
-      x0 = x;
-      d0 = d;
-      if (side == 1) d1 /= 2;
+  for (int i = 0; i < 40 && std::abs(d_best) > tolerance && hi - lo > 1e-9; ++i) {
+    double x = hi - d_hi * (hi - lo) / (d_hi - d_lo);
+    if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
+    const double d = miss(x);
+    if (!std::isfinite(d)) return failed();
+    if (std::abs(d) < std::abs(d_best)) {
+      best = x;
+      d_best = d;
+    }
+    if (d > 0) {  // still too much boost: open more
+      lo = x;
+      d_lo = d;
+      if (side > 0) d_hi *= 0.5;  // the same end twice: the Illinois halving of the other
       side = 1;
+    } else {
+      hi = x;
+      d_hi = d;
+      if (side < 0) d_lo *= 0.5;
+      side = -1;
     }
   }
-  if (std::abs(d1) < std::abs(d0)) {
-    x0 = x1;
-    d0 = d1;
-  }
-  if (!(std::abs(d0) <= tolerance))
-    return make_error(Errc::not_converged, fn + "the held position for " + std::to_string(o.boost_before / 1e3) +
-                                               " kPa was not found to 0.2 % of the step");
+  if (!(std::abs(d_best) <= tolerance))
+    return make_error(Errc::not_converged, fn + "the held position for " + kpa(o.boost_before) +
+                                               " kPa was not found to 0.2 % of the step (closest: " +
+                                               kpa(o.boost_before + d_best) + " kPa)");
   double b = NAN;
-  auto res = detail::limit_run(engine, servo, x0, o, false, b);
+  auto res = detail::limit_run(engine, servo, best, o, false, b);
   if (!res) return make_error(res.error().code, fn + res.error().message);
   if (res->trace.column("boost").back() < o.boost_after)
-    return make_error(Errc::invalid_argument, fn + "the target " + std::to_string(o.boost_after / 1e3) +
+    return make_error(Errc::invalid_argument, fn + "the target " + kpa(o.boost_after) +
                                                   " kPa is out of reach with the wastegate shut at this speed and load");
   res->metrics = boost_step_metrics(res->trace, res->step_time, o.boost_before, o.boost_after);
   return res;
