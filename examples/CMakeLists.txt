@@ -48,6 +48,12 @@ if(SPOOL_BUILD_TESTS)
   # the sweep (seven steps, four controllers each): not in the sanitizer preset, where it takes minutes
   add_test(NAME example.boost_sweep COMMAND boost_step --sweep --out ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(example.boost_sweep PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*boost_sweep.csv" LABELS "example;sweep")
+  # the physical set point fitted to the engine's steady states instead of the compressor map
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/engine_fit)
+  add_test(NAME example.boost_step_engine_fit COMMAND boost_step --setpoint-data engine --out ${CMAKE_CURRENT_BINARY_DIR}/engine_fit)
+  set_tests_properties(example.boost_step_engine_fit PROPERTIES
+                       PASS_REGULAR_EXPRESSION "speed error mean [0-9.]+ % over [0-9]+ steady states.*wrote .*boost_step.csv"
+                       LABELS "example;sweep")
   # every fault experiment: in the sweep label, which the sanitizer preset leaves out
   add_test(NAME example.fault_injection COMMAND fault_injection --out ${CMAKE_CURRENT_BINARY_DIR})
   # (a pass expression overrides the exit code: it names both of the program's conditions)

@@ -7,12 +7,14 @@
 //   boost_step [--rpm 3000] [--load 1.59] [--from 170] [--to 210] [--setpoint physical|map|zero-slope]
 //              [--boost imc|integrator] [--all] [--sweep] [--json] [--out DIR]
 //              [--tc-speed S] [--tc-boost S] [--kb K] [--band RAD_S] [--pi 0|1] [--tc-baseline S]
-//              [--throttle-kp KP] [--throttle-ti S]
+//              [--throttle-kp KP] [--throttle-ti S] [--setpoint-data map|engine]
 //
 // --load in g per revolution (0: wide-open throttle), --from/--to in kPa. --all runs every set
 // point with each F_boost, then the default cascade with f_turb at the measured air flow and the
 // thesis' feedback speed loop (Fig. 4.20, f_turb at the measured air flow). The tuning options override BoostTuning's (design_boost_controller.hpp) and
-// BaselineTuning's defaults. Prints a table (or, with --json, one JSON object), writes
+// BaselineTuning's defaults. --setpoint-data chooses what the physical set point (4.13) is fitted
+// to (PhysicalSetpointData, sim/boost_design.hpp): the compressor map (the default) or the engine's
+// steady states. Prints a table (or, with --json, one JSON object), writes
 // boost_step.csv (the first cascade), boost_step_baseline.csv, boost_step_limit.csv and
 // boost_step.png.
 // --sweep runs the steps of the sweep (wide-open throttle, steps of 40, 60 and 80 kPa at 2000 and
@@ -93,7 +95,7 @@ struct Experiment {
 /// Calibrates on the engine model at the experiment's operating point, runs the physical limit,
 /// the named cascades (set point, F_boost), optionally the feedback speed loop, and the baseline.
 std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, const BoostStepOptions& o, const BoostTuning& tuning,
-                                         const BaselineTuning& baseline_tuning,
+                                         const BaselineTuning& baseline_tuning, PhysicalSetpointData setpoint_data,
                                          const std::vector<std::pair<std::string, std::string>>& cascades, bool feedback_row,
                                          bool verbose) {
   BoostCalibrationOptions co;
@@ -102,6 +104,7 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
   co.identification_from = o.boost_before;
   co.identification_to = 0.5 * (o.boost_before + o.boost_after);
   co.baseline_load = co.identification_load;
+  co.physical_setpoint_data = setpoint_data;
   auto cal = calibrate_boost_controller(engine, o.plant.actuator, co);
   if (!cal) {
     std::fprintf(stderr, "boost_step: %s\n", cal.error().message.c_str());
@@ -113,8 +116,9 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
     std::printf("calibration on the engine model:\n");
     std::printf("  zero slope (4.16): N_max %.0f rad/s, Pi_max %.3f, exponent %.3f\n", cal->zero_slope.parameters.max_map_speed.value(),
                 cal->zero_slope.parameters.max_pressure_ratio, cal->zero_slope.parameters.exponent);
-    std::printf("  physical set point (4.13): c1 %.4g c2 %.4g c3 %.4g, speed error mean %.1f %%\n", cal->physical.parameters.c1,
-                cal->physical.parameters.c2, cal->physical.parameters.c3, 100 * cal->physical.speed_error.mean);
+    std::printf("  physical set point (4.13): c1 %.4g c2 %.4g c3 %.4g, speed error mean %.1f %% over %s\n", cal->physical.parameters.c1,
+                cal->physical.parameters.c2, cal->physical.parameters.c3, 100 * cal->physical.speed_error.mean,
+                cal->physical_samples ? (std::to_string(cal->physical_samples) + " steady states").c_str() : "the compressor map");
     std::printf("  empirical compensator: %zu steady states, position error mean %.3f, max %.3f\n", cal->compensator_samples,
                 cal->compensator_fit.error.mean, cal->compensator_fit.error.max);
     std::printf("  identified at %.0f rpm, %.2f g/rev: T_t %.3f s (L %.3f s, fit %.1f %%), K_p %.2f Pa/(rad/s), T_p %.3f s (fit %.1f %%)\n",
@@ -203,7 +207,7 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
 
 /// The sweep: one row per experiment and controller, to `path` and to stdout.
 int run_sweep(const plant::MeanValueEngine& engine, const BoostStepOptions& base, const BoostTuning& tuning,
-              const BaselineTuning& baseline_tuning, const std::string& path) {
+              const BaselineTuning& baseline_tuning, PhysicalSetpointData setpoint_data, const std::string& path) {
   struct Step { double rpm, load, from, to; };
   std::vector<Step> steps;
   // 40, 60 and 80 kPa inside what the engine reaches wide open: at 2000 rpm the shut wastegate
@@ -227,7 +231,7 @@ int run_sweep(const plant::MeanValueEngine& engine, const BoostStepOptions& base
     o.air_per_rev = s.load;
     o.boost_before = s.from;
     o.boost_after = s.to;
-    auto x = run_experiment(engine, o, tuning, baseline_tuning, cascades, false, false);
+    auto x = run_experiment(engine, o, tuning, baseline_tuning, setpoint_data, cascades, false, false);
     if (!x) {
       std::fclose(f);
       return 1;
@@ -259,6 +263,7 @@ int main(int argc, char** argv) {
   bool json = false, all = false, sweep = false;
   BoostTuning tuning;
   BaselineTuning baseline_tuning;
+  PhysicalSetpointData setpoint_data = PhysicalSetpointData::compressor_map;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has = i + 1 < argc;
@@ -279,7 +284,14 @@ int main(int argc, char** argv) {
     else if (a == "--throttle-ti" && has) o.throttle.Ti = std::atof(argv[++i]);
     else if (a == "--band" && has) tuning.inner_band = units::rad_per_s(std::atof(argv[++i]));
     else if (a == "--pi" && has) tuning.speed_derivative = std::atoi(argv[++i]) == 0;
-    else if (a == "--tc-baseline" && has) baseline_tuning.closed_loop_time_constant = units::seconds(std::atof(argv[++i]));
+    else if (a == "--setpoint-data" && has) {
+      const std::string v = argv[++i];
+      if (v != "engine" && v != "map") {
+        std::fprintf(stderr, "boost_step: --setpoint-data is engine or map\n");
+        return 2;
+      }
+      setpoint_data = v == "map" ? PhysicalSetpointData::compressor_map : PhysicalSetpointData::engine_steady_states;
+    } else if (a == "--tc-baseline" && has) baseline_tuning.closed_loop_time_constant = units::seconds(std::atof(argv[++i]));
     else {
       std::fprintf(stderr, "boost_step: unknown or incomplete option %s\n", a.c_str());
       return 2;
@@ -290,13 +302,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   const plant::MeanValueEngine engine;
-  if (sweep) return run_sweep(engine, o, tuning, baseline_tuning, out + "/boost_sweep.csv");
+  if (sweep) return run_sweep(engine, o, tuning, baseline_tuning, setpoint_data, out + "/boost_sweep.csv");
   std::vector<std::pair<std::string, std::string>> cascades{{setpoint, boost}};
   if (all)
     for (const char* sp : {"physical", "map", "zero-slope"})
       for (const char* fb : {"integrator", "imc"})
         if (sp != setpoint || fb != boost) cascades.emplace_back(sp, fb);
-  auto x = run_experiment(engine, o, tuning, baseline_tuning, cascades, all, !json);
+  auto x = run_experiment(engine, o, tuning, baseline_tuning, setpoint_data, cascades, all, !json);
   if (!x) return 1;
   const auto& rows = x->rows;
   const auto& limit = x->limit;

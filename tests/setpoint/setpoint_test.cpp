@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 using namespace spool;
 using namespace spool::units;
@@ -48,6 +49,42 @@ TEST_CASE("the physical set point fit recovers c1, c2, c3 of (4.12)", "[setpoint
   CHECK(fit->parameters.c2 == Approx(physical_truth.c2).epsilon(1e-6));
   CHECK(fit->parameters.c3 == Approx(physical_truth.c3).epsilon(1e-6));
   CHECK(fit->speed_error.max < 1e-6);
+}
+
+TEST_CASE("the physical set point fit recovers c1, c2, c3 from operating points at their own inlet conditions", "[setpoint][physical]") {
+  // points of (4.12) at three inlet pressures and temperatures: one fit over all of them, since
+  // rho c_p T (Pi^k - 1) takes each point's inlet into account
+  std::vector<PhysicalSetpointSample> points;
+  for (double p : {80e3, 95e3, 101.3e3})
+    for (double t : {263.0, 293.0, 318.0})
+      for (double w : {7000.0, 11000.0, 15000.0})
+        for (double m : {0.04, 0.08, 0.12})
+          if (const double pi = physical_pressure_ratio(w, m, p, t); pi > 1)
+            points.push_back({pi, kg_per_s(m), rad_per_s(w), Pa(p), kelvin(t)});
+  REQUIRE(points.size() > 40);
+  auto fit = fit_physical_setpoint(points);
+  REQUIRE(fit);
+  CHECK(fit->parameters.c1 == Approx(physical_truth.c1).epsilon(1e-6));
+  CHECK(fit->parameters.c2 == Approx(physical_truth.c2).epsilon(1e-6));
+  CHECK(fit->parameters.c3 == Approx(physical_truth.c3).epsilon(1e-6));
+  CHECK(fit->speed_error.max < 1e-6);
+  // the map's points as samples at its reference conditions give the map's fit
+  std::vector<PhysicalSetpointSample> from_map;
+  const auto map = physical_map();
+  for (const auto& l : map.lines)
+    for (const auto& pt : l.points) from_map.push_back({pt.pressure_ratio, pt.corrected_mass_flow, l.corrected_speed, Pa(100e3), kelvin(298.0)});
+  CHECK(fit_physical_setpoint(from_map)->parameters.c2 == fit_physical_setpoint(map)->parameters.c2);
+}
+
+TEST_CASE("the physical set point fit names its bad points", "[setpoint][physical]") {
+  std::vector<PhysicalSetpointSample> points{{1.5, kg_per_s(0.05), rad_per_s(9000.0), Pa(100e3), kelvin(298.0)},
+                                             {1.8, kg_per_s(0.08), rad_per_s(12000.0), Pa(100e3), kelvin(298.0)}};
+  CHECK_THAT(fit_physical_setpoint(points, air<double>(), "the bench's points").error().message,
+             Catch::Contains("the bench's points") && Catch::Contains("too few points"));
+  points.push_back({0.9, kg_per_s(0.1), rad_per_s(14000.0), Pa(100e3), kelvin(298.0)});
+  CHECK_THAT(fit_physical_setpoint(points).error().message, Catch::Contains("point 2 is out of range"));
+  points.back() = {2.0, kg_per_s(0.1), rad_per_s(14000.0), Pa(100e3), kelvin(NAN)};
+  CHECK_THAT(fit_physical_setpoint(points).error().message, Catch::Contains("point 2 is out of range"));
 }
 
 TEMPLATE_TEST_CASE("the physical set point (4.13) inverts (4.12) at any inlet condition", "[setpoint][physical]", float,

@@ -8,8 +8,9 @@
 // (a request below what the flow alone gives) is taken to zero.
 //
 // c1, c2, c3 are estimated from data by linear least squares (4.12 is linear in them):
-// fit_physical_setpoint() uses a compressor map at its reference conditions, where the
-// corrected quantities are the physical ones.
+// fit_physical_setpoint() takes a compressor map at its reference conditions, where the
+// corrected quantities are the physical ones, or operating points with the inlet conditions
+// (4.13) will be given with them.
 //
 // Ports: SetpointInput -> SetpointOutput (spool/setpoint/setpoint_ports.hpp). A non-finite
 // input holds the last set point; the output stays within [0, max_speed].
@@ -79,44 +80,70 @@ class PhysicalSetpoint {
   detail::HeldSetpoint<T> held_{};
 };
 
-/// Least-squares c1, c2, c3 of (4.12) from a compressor map, and the relative speed error (3.1) of (4.13) on it.
+/// Least-squares c1, c2, c3 of (4.12), and the relative speed error (3.1) of (4.13) on the
+/// points they were fitted to.
 struct PhysicalSetpointFit {
   PhysicalSetpointParameters parameters;
   detail::RelativeError speed_error;
 };
 
+/// One point (4.12) is fitted to: the speed that holds a pressure ratio at a mass flow, with the
+/// inlet conditions that (4.13) will be given with it.
+struct PhysicalSetpointSample {
+  double pressure_ratio;
+  units::MassFlow<double> mass_flow;
+  units::AngularVelocity<double> speed;
+  units::Pressure<double> inlet_pressure;
+  units::Temperature<double> inlet_temperature;
+};
+
+/// c1, c2, c3 from points; `source` names them in the errors. The residuals of (4.12) are
+/// weighted by 1 / its left side, so that every point counts by its relative error.
+[[nodiscard]] inline Expected<PhysicalSetpointFit> fit_physical_setpoint(const std::vector<PhysicalSetpointSample>& points,
+                                                                         const Gas<double>& gas = air<double>(),
+                                                                         const std::string& source = "the samples") {
+  const std::string fn = "fit_physical_setpoint: " + source + ": ";
+  const double cp = gas.cp().value(), R = gas.R.value(), k = gas.isentropic_exponent();
+  if (points.size() < 3) return make_error(Errc::invalid_argument, fn + "too few points (at least 3)");
+  const auto n = static_cast<Eigen::Index>(points.size());
+  Eigen::MatrixXd A(n, 3);
+  Eigen::VectorXd y(n), wt(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto& pt = points[static_cast<std::size_t>(i)];
+    const double pi = pt.pressure_ratio, m = pt.mass_flow.value(), w = pt.speed.value(), p = pt.inlet_pressure.value(),
+                 t = pt.inlet_temperature.value();
+    if (!std::isfinite(pi + m + w + p + t) || !(pi > 1) || !(m > 0) || !(w > 0) || !(p > 0) || !(t > 0))
+      return make_error(Errc::invalid_argument, fn + "point " + std::to_string(i) +
+                                                    " is out of range (it needs a pressure ratio above 1 and a positive flow, speed, "
+                                                    "inlet pressure and temperature)");
+    A.row(i) << w * w, m * w, m * m;
+    y(i) = p / (R * t) * cp * t * (std::pow(pi, k) - 1.0);
+    wt(i) = 1.0 / y(i);
+  }
+  const Eigen::VectorXd c = detail::weighted_least_squares(A, y, wt);
+  if (!(c(0) > 0)) return make_error(Errc::not_converged, fn + "c1 is not positive; (4.13) has no solution");
+  const PhysicalSetpointParameters par{c(0), c(1), c(2)};
+  const PhysicalSetpoint<double> model(par, units::rad_per_s(1e9), gas);
+  std::vector<double> model_w, w;
+  for (const auto& pt : points) {
+    model_w.push_back(model.speed(pt.pressure_ratio, pt.mass_flow.value(), pt.inlet_pressure.value(), pt.inlet_temperature.value()));
+    w.push_back(pt.speed.value());
+  }
+  return PhysicalSetpointFit{par, detail::relative_error(model_w, w)};
+}
+
+/// c1, c2, c3 from a compressor map, at its reference conditions (where the corrected
+/// quantities are the physical ones).
 [[nodiscard]] inline Expected<PhysicalSetpointFit> fit_physical_setpoint(const CompressorMap& map,
                                                                          const Gas<double>& gas = air<double>()) {
-  std::vector<double> w, m, e, pi;
-  const double p = map.reference.pressure.value(), t = map.reference.temperature.value();
-  const double rho = p / (gas.R.value() * t);
+  std::vector<PhysicalSetpointSample> points;
   for (const auto& l : map.lines)
     for (const auto& pt : l.points) {
       if (!(pt.pressure_ratio > 1) || !(pt.corrected_mass_flow.value() > 0))
         return make_error(Errc::invalid_argument, "fit_physical_setpoint: " + map.source + ": a point is out of range");
-      w.push_back(l.corrected_speed.value());
-      m.push_back(pt.corrected_mass_flow.value());
-      pi.push_back(pt.pressure_ratio);
-      e.push_back(rho * gas.cp().value() * t * (std::pow(pt.pressure_ratio, gas.isentropic_exponent()) - 1.0));
+      points.push_back({pt.pressure_ratio, pt.corrected_mass_flow, l.corrected_speed, map.reference.pressure, map.reference.temperature});
     }
-  if (w.size() < 3) return make_error(Errc::invalid_argument, "fit_physical_setpoint: " + map.source + ": too few points");
-  const auto n = static_cast<Eigen::Index>(w.size());
-  Eigen::MatrixXd A(n, 3);
-  Eigen::VectorXd y(n), wt(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    A.row(i) << w[k] * w[k], m[k] * w[k], m[k] * m[k];
-    y(i) = e[k];
-    wt(i) = 1.0 / e[k];
-  }
-  const Eigen::VectorXd c = detail::weighted_least_squares(A, y, wt);
-  if (!(c(0) > 0))
-    return make_error(Errc::not_converged, "fit_physical_setpoint: " + map.source + ": c1 is not positive; (4.13) has no solution");
-  const PhysicalSetpointParameters par{c(0), c(1), c(2)};
-  const PhysicalSetpoint<double> model(par, units::rad_per_s(1e9), gas);
-  std::vector<double> model_w;
-  for (std::size_t k = 0; k < w.size(); ++k) model_w.push_back(model.speed(pi[k], m[k], p, t));
-  return PhysicalSetpointFit{par, detail::relative_error(model_w, w)};
+  return fit_physical_setpoint(points, gas, map.source);
 }
 
 /// The block for c1, c2, c3 (e.g. from fit_physical_setpoint()) and a speed ceiling, checked.

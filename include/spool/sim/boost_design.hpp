@@ -29,6 +29,18 @@
 
 namespace spool::sim {
 
+/// What the physical set point (4.13) is fitted to (docs/cascade/boost_controller.md, "A faster
+/// tuning").
+enum class PhysicalSetpointData {
+  /// the compressor's map at its reference conditions (p_c / p_af), as section 4.1.2 fits it
+  compressor_map,
+  /// the engine's steady states (the compensator's load lines, and wide open), with p_ic / p_amb
+  /// as the pressure ratio and the ambient conditions as the inlet's: what (4.13) is given at run
+  /// time, so the air filter's and the intercooler's pressure drops are in c1, c2, c3. A smaller
+  /// speed error, but on the boost steps a larger overshoot than the map's fit with F_boost
+  engine_steady_states,
+};
+
 /// Where the controller is calibrated and its models identified.
 struct BoostCalibrationOptions {
   std::vector<double> engine_speeds_rpm{1500, 2000, 3000, 4000, 5000};  ///< of the steady states
@@ -40,6 +52,10 @@ struct BoostCalibrationOptions {
   double identification_to = 190e3;       ///< ...to the one for this
   double baseline_load = 1.59e-3;         ///< kg/rev, the load the baseline's table is calibrated at; 0: wide open
   double speed_ceiling_fraction = 0.95;   ///< of the turbo's speed limit
+  PhysicalSetpointData physical_setpoint_data = PhysicalSetpointData::compressor_map;
+  /// steady states with p_ic / p_amb at or below this are left out of the set point's fit: near 1,
+  /// (4.12)'s left side vanishes and its relative residual is all noise
+  double physical_setpoint_min_ratio = 1.05;
 };
 
 inline constexpr std::size_t baseline_speeds = 8, baseline_boosts = 10;
@@ -52,6 +68,7 @@ struct BoostCalibration {
   CompressorMap map;
   ZeroSlopeEstimate zero_slope;
   PhysicalSetpointFit physical;
+  std::size_t physical_samples = 0;  ///< the steady states it was fitted to; 0: the compressor map
   MapTable map_setpoint;
   EmpiricalCompensatorFit compensator_fit;
   std::size_t compensator_samples = 0;
@@ -76,9 +93,6 @@ struct BoostCalibration {
   auto zs = estimate_zero_slope_exponent(c.map);
   if (!zs) return make_error(zs.error().code, fn + zs.error().message);
   c.zero_slope = *zs;
-  auto ph = fit_physical_setpoint(c.map);
-  if (!ph) return make_error(ph.error().code, fn + ph.error().message);
-  c.physical = *ph;
   const auto& comp = engine.compressor();
   const ReferenceConditions ref;
   auto corrected_flow = [&](double n, double pi) {
@@ -90,11 +104,30 @@ struct BoostCalibration {
   c.map_setpoint = *table;
 
   std::vector<EmpiricalCompensatorSample> samples;
-  for (double rpm : o.engine_speeds_rpm)
+  std::vector<PhysicalSetpointSample> setpoint_points;
+  const plant::EngineInput ambient;
+  auto setpoint_point = [&](const plant::LoadPoint& p) {
+    const double pi = p.boost_pressure / ambient.ambient_pressure;
+    if (pi > o.physical_setpoint_min_ratio)
+      setpoint_points.push_back({pi, units::kg_per_s(p.air_flow), units::rad_per_s(p.turbo_speed), units::Pa(ambient.ambient_pressure),
+                                 units::kelvin(ambient.ambient_temperature)});
+  };
+  for (double rpm : o.engine_speeds_rpm) {
+    const double w = rpm * std::numbers::pi / 30.0;
     for (double load : o.loads)
-      for (const auto& p : plant::load_line(engine, rpm * std::numbers::pi / 30.0, load, o.positions))
+      for (const auto& p : plant::load_line(engine, w, load, o.positions)) {
         samples.push_back({p.wastegate, units::kg_per_s(p.air_flow), units::rad_per_s(p.turbo_speed)});
+        setpoint_point(p);
+      }
+    for (const auto& p : plant::load_line(engine, w, 0.0, o.positions)) setpoint_point(p);
+  }
   c.compensator_samples = samples.size();
+  auto ph = o.physical_setpoint_data == PhysicalSetpointData::compressor_map
+                ? fit_physical_setpoint(c.map)
+                : fit_physical_setpoint(setpoint_points, air<double>(), "the engine's steady states");
+  if (!ph) return make_error(ph.error().code, fn + ph.error().message);
+  c.physical = *ph;
+  c.physical_samples = o.physical_setpoint_data == PhysicalSetpointData::compressor_map ? 0 : setpoint_points.size();
   auto fit = fit_empirical_compensator(samples);
   if (!fit) return make_error(fit.error().code, fn + fit.error().message);
   c.compensator_fit = *fit;
