@@ -48,7 +48,9 @@ if(SPOOL_BUILD_TESTS)
   # the sweep (seven steps, four controllers each): not in the sanitizer preset, where it takes minutes
   add_test(NAME example.boost_sweep COMMAND boost_step --sweep --out ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(example.boost_sweep PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*boost_sweep.csv" LABELS "example;sweep")
-  # the physical set point fitted to the engine's steady states instead of the compressor map
+  # the physical set point fitted to the engine's steady states instead of the compressor map; in
+  # the sweep label, which the sanitizer preset leaves out: example.boost_step runs the same code
+  # there but for the fit's data
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/engine_fit)
   add_test(NAME example.boost_step_engine_fit COMMAND boost_step --setpoint-data engine --out ${CMAKE_CURRENT_BINARY_DIR}/engine_fit)
   set_tests_properties(example.boost_step_engine_fit PROPERTIES

@@ -56,9 +56,9 @@ target_compile_definitions(spool_tests PRIVATE SPOOL_EXTERN_DESIGN)
 set_source_files_properties(${SPOOL_COMPILED_DESIGN_SOURCE} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # Every test translation unit sees Eigen's allocation check routed to the guard, first: as the
 # first header of the precompiled one, which holds the third-party headers every unit parses
-# (about 3 s of each unit's compile, docs/building.md "Compile time"). The units that cannot take
-# it (Catch's main defines its configuration first; the design unit is shared with no PCH in the
-# other targets) include the configuration themselves.
+# (about 2 s of each unit's compile, docs/building.md "Compile time"). Catch's main and the
+# design unit define their own macro before their first include, so they skip it and
+# force-include the configuration themselves.
 target_precompile_headers(spool_tests PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/support/eigen_config.hpp
   <catch2/catch.hpp> <Eigen/Dense> <unsupported/Eigen/MatrixFunctions>

@@ -52,8 +52,9 @@ TEST_CASE("the physical set point fit recovers c1, c2, c3 of (4.12)", "[setpoint
 }
 
 TEST_CASE("the physical set point fit recovers c1, c2, c3 from operating points at their own inlet conditions", "[setpoint][physical]") {
-  // points of (4.12) at three inlet pressures and temperatures: one fit over all of them, since
-  // rho c_p T (Pi^k - 1) takes each point's inlet into account
+  // points of (4.12) at three inlet pressures (and temperatures, which cancel in its left side,
+  // rho c_p T_01 = p_01 c_p / R): one fit over all of them, since that left side carries each
+  // point's inlet pressure
   std::vector<PhysicalSetpointSample> points;
   for (double p : {80e3, 95e3, 101.3e3})
     for (double t : {263.0, 293.0, 318.0})
@@ -68,23 +69,46 @@ TEST_CASE("the physical set point fit recovers c1, c2, c3 from operating points 
   CHECK(fit->parameters.c2 == Approx(physical_truth.c2).epsilon(1e-6));
   CHECK(fit->parameters.c3 == Approx(physical_truth.c3).epsilon(1e-6));
   CHECK(fit->speed_error.max < 1e-6);
-  // the map's points as samples at its reference conditions give the map's fit
-  std::vector<PhysicalSetpointSample> from_map;
-  const auto map = physical_map();
-  for (const auto& l : map.lines)
-    for (const auto& pt : l.points) from_map.push_back({pt.pressure_ratio, pt.corrected_mass_flow, l.corrected_speed, Pa(100e3), kelvin(298.0)});
-  CHECK(fit_physical_setpoint(from_map)->parameters.c2 == fit_physical_setpoint(map)->parameters.c2);
+}
+
+TEST_CASE("the physical set point fit of a map takes the map's reference conditions as the inlet", "[setpoint][physical]") {
+  // the map of (4.12) drawn at 85 kPa: fitted as if at another inlet pressure, c1, c2, c3 would
+  // all be off by 85 / p_ref
+  CompressorMap map;
+  map.source = "synthetic (4.12) at 85 kPa";
+  map.reference = {Pa(85e3), kelvin(280.0)};
+  for (double w : {7000.0, 10000.0, 13000.0})
+    for (double m : {0.05, 0.08, 0.11}) {
+      if (map.lines.empty() || map.lines.back().corrected_speed.value() != w) map.lines.push_back({rad_per_s(w), {}});
+      map.lines.back().points.push_back({kg_per_s(m), physical_pressure_ratio(w, m, 85e3, 280.0), 0.7});
+    }
+  auto fit = fit_physical_setpoint(map);
+  REQUIRE(fit);
+  CHECK(fit->parameters.c1 == Approx(physical_truth.c1).epsilon(1e-6));
+  CHECK(fit->parameters.c3 == Approx(physical_truth.c3).epsilon(1e-6));
+  CHECK(fit->speed_error.max < 1e-6);
+  // and names a bad point by its line and place
+  map.lines[1].points[2].corrected_mass_flow = kg_per_s(INFINITY);
+  CHECK_THAT(fit_physical_setpoint(map).error().message,
+             Catch::Contains("synthetic (4.12) at 85 kPa") && Catch::Contains("speed line 1, point 2 (counted from 0) is out of range"));
 }
 
 TEST_CASE("the physical set point fit names its bad points", "[setpoint][physical]") {
   std::vector<PhysicalSetpointSample> points{{1.5, kg_per_s(0.05), rad_per_s(9000.0), Pa(100e3), kelvin(298.0)},
                                              {1.8, kg_per_s(0.08), rad_per_s(12000.0), Pa(100e3), kelvin(298.0)}};
-  CHECK_THAT(fit_physical_setpoint(points, air<double>(), "the bench's points").error().message,
-             Catch::Contains("the bench's points") && Catch::Contains("too few points"));
+  auto r = fit_physical_setpoint(points, air<double>(), "the bench's points");
+  REQUIRE_FALSE(r);
+  CHECK(r.error().code == Errc::invalid_argument);
+  CHECK_THAT(r.error().message, Catch::Contains("the bench's points") && Catch::Contains("too few points"));
   points.push_back({0.9, kg_per_s(0.1), rad_per_s(14000.0), Pa(100e3), kelvin(298.0)});
-  CHECK_THAT(fit_physical_setpoint(points).error().message, Catch::Contains("point 2 is out of range"));
+  r = fit_physical_setpoint(points, air<double>(), "the bench's points");
+  REQUIRE_FALSE(r);
+  CHECK_THAT(r.error().message, Catch::Contains("the bench's points") && Catch::Contains("point 2 (counted from 0) is out of range"));
+  // an infinite value passes every "> 0"; the finiteness check refuses it
+  points.back() = {2.0, kg_per_s(0.1), rad_per_s(INFINITY), Pa(100e3), kelvin(298.0)};
+  CHECK_THAT(fit_physical_setpoint(points).error().message, Catch::Contains("point 2 (counted from 0) is out of range"));
   points.back() = {2.0, kg_per_s(0.1), rad_per_s(14000.0), Pa(100e3), kelvin(NAN)};
-  CHECK_THAT(fit_physical_setpoint(points).error().message, Catch::Contains("point 2 is out of range"));
+  CHECK_THAT(fit_physical_setpoint(points).error().message, Catch::Contains("point 2 (counted from 0) is out of range"));
 }
 
 TEMPLATE_TEST_CASE("the physical set point (4.13) inverts (4.12) at any inlet condition", "[setpoint][physical]", float,

@@ -98,7 +98,9 @@ struct PhysicalSetpointSample {
 };
 
 /// c1, c2, c3 from points; `source` names them in the errors. The residuals of (4.12) are
-/// weighted by 1 / its left side, so that every point counts by its relative error.
+/// weighted by 1 / its left side, so that every point counts by its relative error. (The left
+/// side, rho c_p T_01 (Pi^k - 1) = p_01 c_p / R (Pi^k - 1), depends on the inlet's pressure, not
+/// its temperature.)
 [[nodiscard]] inline Expected<PhysicalSetpointFit> fit_physical_setpoint(const std::vector<PhysicalSetpointSample>& points,
                                                                          const Gas<double>& gas = air<double>(),
                                                                          const std::string& source = "the samples") {
@@ -114,8 +116,8 @@ struct PhysicalSetpointSample {
                  t = pt.inlet_temperature.value();
     if (!std::isfinite(pi + m + w + p + t) || !(pi > 1) || !(m > 0) || !(w > 0) || !(p > 0) || !(t > 0))
       return make_error(Errc::invalid_argument, fn + "point " + std::to_string(i) +
-                                                    " is out of range (it needs a pressure ratio above 1 and a positive flow, speed, "
-                                                    "inlet pressure and temperature)");
+                                                    " (counted from 0) is out of range: it needs a finite pressure ratio above 1 and a "
+                                                    "finite, positive flow, speed, inlet pressure and temperature");
     A.row(i) << w * w, m * w, m * m;
     y(i) = p / (R * t) * cp * t * (std::pow(pi, k) - 1.0);
     wt(i) = 1.0 / y(i);
@@ -137,13 +139,17 @@ struct PhysicalSetpointSample {
 [[nodiscard]] inline Expected<PhysicalSetpointFit> fit_physical_setpoint(const CompressorMap& map,
                                                                          const Gas<double>& gas = air<double>()) {
   std::vector<PhysicalSetpointSample> points;
-  for (const auto& l : map.lines)
-    for (const auto& pt : l.points) {
-      if (!(pt.pressure_ratio > 1) || !(pt.corrected_mass_flow.value() > 0))
-        return make_error(Errc::invalid_argument, "fit_physical_setpoint: " + map.source + ": a point is out of range");
+  for (std::size_t i = 0; i < map.lines.size(); ++i)
+    for (std::size_t j = 0; j < map.lines[i].points.size(); ++j) {
+      const auto& l = map.lines[i];
+      const auto& pt = l.points[j];
+      if (!(pt.pressure_ratio > 1) || !(pt.corrected_mass_flow.value() > 0) || !std::isfinite(pt.pressure_ratio) ||
+          !std::isfinite(pt.corrected_mass_flow.value()) || !(l.corrected_speed.value() > 0) || !std::isfinite(l.corrected_speed.value()))
+        return make_error(Errc::invalid_argument, "fit_physical_setpoint: " + map.source + ": speed line " + std::to_string(i) + ", point " +
+                                                      std::to_string(j) + " (counted from 0) is out of range");
       points.push_back({pt.pressure_ratio, pt.corrected_mass_flow, l.corrected_speed, map.reference.pressure, map.reference.temperature});
     }
-  return fit_physical_setpoint(points, gas, map.source);
+  return fit_physical_setpoint(points, gas, map.source + " (at its reference conditions)");
 }
 
 /// The block for c1, c2, c3 (e.g. from fit_physical_setpoint()) and a speed ceiling, checked.

@@ -2,8 +2,9 @@
 // designed from what was identified on it, as an engineer would with a test cell. Design time.
 //
 //   1. the compressor's map (compressor_map_of): the set points' data. Zero slope (4.16) from
-//      its zero-slope points, the physical set point (4.13) by least squares on it, the look-up
-//      set point (4.14) from the compressor model on a grid;
+//      its zero-slope points, the physical set point (4.13) by least squares on it (or on the
+//      steady states of 2., PhysicalSetpointData), the look-up set point (4.14) from the
+//      compressor model on a grid;
 //   2. steady states at constant loads and engine speeds (load_line): the empirical
 //      compensator (4.33)-(4.36) fitted on them, and the baseline's wastegate table;
 //   3. a wastegate step at the experiment's operating point (wastegate_step_at_load), from
@@ -11,6 +12,7 @@
 //   4. design_boost_controller() and design_baseline_controller() from those models.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -29,15 +31,14 @@
 
 namespace spool::sim {
 
-/// What the physical set point (4.13) is fitted to (docs/cascade/boost_controller.md, "A faster
-/// tuning").
+/// What the physical set point (4.13) is fitted to (what each gives on the engine model:
+/// docs/cascade/boost_controller.md, "A faster tuning").
 enum class PhysicalSetpointData {
   /// the compressor's map at its reference conditions (p_c / p_af), as section 4.1.2 fits it
   compressor_map,
   /// the engine's steady states (the compensator's load lines, and wide open), with p_ic / p_amb
   /// as the pressure ratio and the ambient conditions as the inlet's: what (4.13) is given at run
-  /// time, so the air filter's and the intercooler's pressure drops are in c1, c2, c3. A smaller
-  /// speed error, but on the boost steps a larger overshoot than the map's fit with F_boost
+  /// time, so the air filter's and the intercooler's pressure drops are in c1, c2, c3
   engine_steady_states,
 };
 
@@ -54,7 +55,8 @@ struct BoostCalibrationOptions {
   double speed_ceiling_fraction = 0.95;   ///< of the turbo's speed limit
   PhysicalSetpointData physical_setpoint_data = PhysicalSetpointData::compressor_map;
   /// steady states with p_ic / p_amb at or below this are left out of the set point's fit: near 1,
-  /// (4.12)'s left side vanishes and its relative residual is all noise
+  /// (4.12)'s left side vanishes, and its weight 1 / left side would let the model's mismatch
+  /// there decide the fit
   double physical_setpoint_min_ratio = 1.05;
 };
 
@@ -103,12 +105,16 @@ struct BoostCalibration {
   if (!table) return make_error(table.error().code, fn + table.error().message);
   c.map_setpoint = *table;
 
+  const bool engine_fit = o.physical_setpoint_data == PhysicalSetpointData::engine_steady_states;
+  if (engine_fit && !(o.physical_setpoint_min_ratio >= 1 && std::isfinite(o.physical_setpoint_min_ratio)))
+    return make_error(Errc::invalid_argument, fn + "physical_setpoint_min_ratio must be finite and at least 1");
   std::vector<EmpiricalCompensatorSample> samples;
   std::vector<PhysicalSetpointSample> setpoint_points;
+  // the ambient conditions of the steady states (load_line's EngineInput keeps its defaults)
   const plant::EngineInput ambient;
   auto setpoint_point = [&](const plant::LoadPoint& p) {
     const double pi = p.boost_pressure / ambient.ambient_pressure;
-    if (pi > o.physical_setpoint_min_ratio)
+    if (engine_fit && pi > o.physical_setpoint_min_ratio)
       setpoint_points.push_back({pi, units::kg_per_s(p.air_flow), units::rad_per_s(p.turbo_speed), units::Pa(ambient.ambient_pressure),
                                  units::kelvin(ambient.ambient_temperature)});
   };
@@ -119,15 +125,14 @@ struct BoostCalibration {
         samples.push_back({p.wastegate, units::kg_per_s(p.air_flow), units::rad_per_s(p.turbo_speed)});
         setpoint_point(p);
       }
-    for (const auto& p : plant::load_line(engine, w, 0.0, o.positions)) setpoint_point(p);
+    if (engine_fit && std::find(o.loads.begin(), o.loads.end(), 0.0) == o.loads.end())
+      for (const auto& p : plant::load_line(engine, w, 0.0, o.positions)) setpoint_point(p);
   }
   c.compensator_samples = samples.size();
-  auto ph = o.physical_setpoint_data == PhysicalSetpointData::compressor_map
-                ? fit_physical_setpoint(c.map)
-                : fit_physical_setpoint(setpoint_points, air<double>(), "the engine's steady states");
+  auto ph = engine_fit ? fit_physical_setpoint(setpoint_points, air<double>(), "the engine's steady states") : fit_physical_setpoint(c.map);
   if (!ph) return make_error(ph.error().code, fn + ph.error().message);
   c.physical = *ph;
-  c.physical_samples = o.physical_setpoint_data == PhysicalSetpointData::compressor_map ? 0 : setpoint_points.size();
+  c.physical_samples = engine_fit ? setpoint_points.size() : 0;
   auto fit = fit_empirical_compensator(samples);
   if (!fit) return make_error(fit.error().code, fn + fit.error().message);
   c.compensator_fit = *fit;
