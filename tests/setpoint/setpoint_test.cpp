@@ -40,15 +40,19 @@ CompressorMap physical_map() {
   }
   return map;
 }
-}  // namespace
-
-TEST_CASE("the physical set point fit recovers c1, c2, c3 of (4.12)", "[setpoint][physical]") {
-  auto fit = fit_physical_setpoint(physical_map());
+// A fit of points drawn from (4.12) with physical_truth: c1, c2, c3 back, and (4.13) exact on them.
+void check_recovers_truth(const Expected<PhysicalSetpointFit>& fit) {
   REQUIRE(fit);
   CHECK(fit->parameters.c1 == Approx(physical_truth.c1).epsilon(1e-6));
   CHECK(fit->parameters.c2 == Approx(physical_truth.c2).epsilon(1e-6));
   CHECK(fit->parameters.c3 == Approx(physical_truth.c3).epsilon(1e-6));
   CHECK(fit->speed_error.max < 1e-6);
+}
+}  // namespace
+
+TEST_CASE("the physical set point fit recovers c1, c2, c3 of (4.12)", "[setpoint][physical]") {
+  auto fit = fit_physical_setpoint(physical_map());
+  check_recovers_truth(fit);
 }
 
 TEST_CASE("the physical set point fit recovers c1, c2, c3 from operating points at their own inlet conditions", "[setpoint][physical]") {
@@ -64,11 +68,7 @@ TEST_CASE("the physical set point fit recovers c1, c2, c3 from operating points 
             points.push_back({pi, kg_per_s(m), rad_per_s(w), Pa(p), kelvin(t)});
   REQUIRE(points.size() > 40);
   auto fit = fit_physical_setpoint(points);
-  REQUIRE(fit);
-  CHECK(fit->parameters.c1 == Approx(physical_truth.c1).epsilon(1e-6));
-  CHECK(fit->parameters.c2 == Approx(physical_truth.c2).epsilon(1e-6));
-  CHECK(fit->parameters.c3 == Approx(physical_truth.c3).epsilon(1e-6));
-  CHECK(fit->speed_error.max < 1e-6);
+  check_recovers_truth(fit);
 }
 
 TEST_CASE("the physical set point fit of a map takes the map's reference conditions as the inlet", "[setpoint][physical]") {
@@ -83,10 +83,7 @@ TEST_CASE("the physical set point fit of a map takes the map's reference conditi
       map.lines.back().points.push_back({kg_per_s(m), physical_pressure_ratio(w, m, 85e3, 280.0), 0.7});
     }
   auto fit = fit_physical_setpoint(map);
-  REQUIRE(fit);
-  CHECK(fit->parameters.c1 == Approx(physical_truth.c1).epsilon(1e-6));
-  CHECK(fit->parameters.c3 == Approx(physical_truth.c3).epsilon(1e-6));
-  CHECK(fit->speed_error.max < 1e-6);
+  check_recovers_truth(fit);
   // and names a bad point by its line and place
   map.lines[1].points[2].corrected_mass_flow = kg_per_s(INFINITY);
   CHECK_THAT(fit_physical_setpoint(map).error().message,

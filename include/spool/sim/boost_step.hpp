@@ -332,19 +332,16 @@ template <class Servo>
                                                  kpa(o.boost_before + (open_more ? d_hi : d_lo)) + " kPa)");
     const double d = miss(x);
     if (!std::isfinite(d)) return failed();
-    if (open_more ? d > 0 : d < 0) {  // not across yet: both ends move
-      lo = hi = x;
-      d_lo = d_hi = d;
-    } else if (open_more) {
-      hi = x;
-      d_hi = d;
+    if (open_more ? d > 0 : d < 0) {  // not across yet: both ends move, and the search goes on from x
+      lo = hi = best = x;
+      d_lo = d_hi = d_best = d;
     } else {
-      lo = x;
-      d_lo = d;
-    }
-    if (std::abs(d) < std::abs(d_best) || (open_more ? d > 0 : d < 0)) {
-      best = x;
-      d_best = d;
+      (open_more ? hi : lo) = x;
+      (open_more ? d_hi : d_lo) = d;
+      if (std::abs(d) < std::abs(d_best)) {
+        best = x;
+        d_best = d;
+      }
     }
   }
   int side = 0;
