@@ -195,21 +195,25 @@ static servo_output servo_step(const spool_c_parameters* p, spool_c_state* s, fl
   s->x2 += p->m2 * e_obs;
   const float e = s->r - s->x2;
   const float v = p->l2 * e - p->l1 * s->x1 + s->i;
-  /* limits and soft landing, in motor u (+ towards open) */
-  const float full_lo = p->polarity > 0.0f ? p->pwm_min - p->idle : p->idle - p->pwm_max;
-  const float full_hi = p->polarity > 0.0f ? p->pwm_max - p->idle : p->idle - p->pwm_min;
-  float lo = full_lo, hi = full_hi;
+  /* limits and soft landing, in motor u (+ towards open); a profile's square root only when
+     the valve moves towards its stop faster than soft_min_speed */
+  float lo = p->servo_u_min, hi = p->servo_u_max;
   uint16_t status = 0;
   if (p->soft_landing) {
-    const float ahead = s->x2 + s->x1 * p->soft_lookahead;
-    const float to_closed = p->soft_speed + sqrtf(2.0f * p->soft_decel * maxf(ahead, 0.0f));
-    const float to_open = p->soft_speed + sqrtf(2.0f * p->soft_decel * maxf(1.0f - ahead, 0.0f));
-    if (-s->x1 > to_closed && -s->x1 > p->soft_min_speed) {
-      lo = clampf(p->soft_pwm * (-s->x1 - to_closed), lo, hi);
-      status |= 1u << 1;
-    } else if (s->x1 > to_open && s->x1 > p->soft_min_speed) {
-      hi = clampf(-p->soft_pwm * (s->x1 - to_open), lo, hi);
-      status |= 1u << 1;
+    if (-s->x1 > p->soft_min_speed) {
+      const float ahead = s->x2 + s->x1 * p->soft_lookahead;
+      const float to_closed = p->soft_speed + sqrtf(2.0f * p->soft_decel * maxf(ahead, 0.0f));
+      if (-s->x1 > to_closed) {
+        lo = clampf(p->soft_pwm * (-s->x1 - to_closed), lo, hi);
+        status |= 1u << 1;
+      }
+    } else if (s->x1 > p->soft_min_speed) {
+      const float ahead = s->x2 + s->x1 * p->soft_lookahead;
+      const float to_open = p->soft_speed + sqrtf(2.0f * p->soft_decel * maxf(1.0f - ahead, 0.0f));
+      if (s->x1 > to_open) {
+        hi = clampf(-p->soft_pwm * (s->x1 - to_open), lo, hi);
+        status |= 1u << 1;
+      }
     }
   }
   float u = clampf(v, lo, hi);
@@ -227,7 +231,7 @@ static servo_output servo_step(const spool_c_parameters* p, spool_c_state* s, fl
     } else {
       seal = true;
       const float share = minf(1.0f, (float)s->seal_count * p->seal_ramp_step);
-      u = clampf(u - share * p->seal_pwm, full_lo, full_hi);
+      u = clampf(u - share * p->seal_pwm, p->servo_u_min, p->servo_u_max);
       status |= 1u << 2;
     }
   }

@@ -53,6 +53,7 @@ typedef struct {
   /* the servo */
   float f11, f21, g1, g2, m1, m2, l1, l2, servo_ki, i_limit, i_deadband, i_zone;
   float pwm_min, pwm_max, idle, polarity;
+  float servo_u_min, servo_u_max; /* the servo motor input's range, + towards open */
   float soft_speed, soft_decel, soft_lookahead, soft_pwm, soft_min_speed;
   bool soft_landing, sealing;
   float seal_setpoint, seal_start, seal_pwm, seal_ramp_step;

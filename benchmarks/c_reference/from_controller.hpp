@@ -68,6 +68,8 @@ inline spool_c_parameters c_reference_parameters(const BenchBoostController<floa
   p.pwm_max = s.pwm_max;
   p.idle = s.idle;
   p.polarity = s.polarity;
+  p.servo_u_min = s.u_min;
+  p.servo_u_max = s.u_max;
   p.soft_speed = s.soft_speed;
   p.soft_decel = s.soft_decel;
   p.soft_lookahead = s.soft_lookahead;

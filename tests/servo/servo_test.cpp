@@ -99,6 +99,9 @@ TEST_CASE("design_wastegate_servo names bad parameters", "[actuator][servo][desi
   o = {};
   o.soft_landing_speed = 0.0;
   CHECK_THAT(design_wastegate_servo<double>(motor, o).error().message, Catch::Contains("soft-landing speed"));
+  o = {};
+  o.soft_landing_min_speed = -0.1;  // the step takes a profile's square root only above it
+  CHECK_THAT(design_wastegate_servo<double>(motor, o).error().message, Catch::Contains("soft_landing_min_speed >= 0"));
 }
 
 TEST_CASE("the end-stop search holds its options in samples and its CUSUM the rest test", "[actuator][servo][search]") {

@@ -123,6 +123,7 @@ class WastegateServo {
     T ki;                     ///< l2 Ts / Ti
     T i_limit, i_deadband, i_zone;
     T pwm_min, pwm_max, idle, polarity;
+    T u_min, u_max;           ///< the motor input's range, + towards open: polarity (d - idle) for d in [pwm_min, pwm_max]
     T soft_speed, soft_decel, soft_lookahead, soft_pwm, soft_min_speed;
     bool soft_landing, sealing;
     T seal_setpoint, seal_start;  ///< sealing starts within seal_start of the seat (seal_landed with soft landing)
@@ -174,23 +175,27 @@ class WastegateServo {
     x2_ += c_.m2 * e_obs;
     const T e = r_ - x2_;
     const T v = c_.l2 * e - c_.l1 * x1_ + i_;
-    // 4. limits, soft landing
-    // the duty range in motor u (+ towards open): polarity u in [pwm_min - idle, pwm_max - idle]
-    const T full_lo = c_.polarity > T(0) ? c_.pwm_min - c_.idle : c_.idle - c_.pwm_max;
-    const T full_hi = c_.polarity > T(0) ? c_.pwm_max - c_.idle : c_.idle - c_.pwm_min;
-    T lo = full_lo, hi = full_hi;
+    // 4. limits, soft landing, in motor u (+ towards open)
+    T lo = c_.u_min, hi = c_.u_max;
     std::uint16_t status = 0;
     if (c_.soft_landing) {
-      // the speed profile towards each stop: v_land + sqrt(2 a d), d the distance still to go
-      const T ahead = x2_ + x1_ * c_.soft_lookahead;
-      const T to_closed = c_.soft_speed + std::sqrt(T(2) * c_.soft_decel * std::max(ahead, T(0)));
-      const T to_open = c_.soft_speed + std::sqrt(T(2) * c_.soft_decel * std::max(T(1) - ahead, T(0)));
-      if (-x1_ > to_closed && -x1_ > c_.soft_min_speed) {  // faster than the profile: braking only
-        lo = std::clamp(c_.soft_pwm * (-x1_ - to_closed), lo, hi);
-        status |= ServoStatus::soft_landing;
-      } else if (x1_ > to_open && x1_ > c_.soft_min_speed) {
-        hi = std::clamp(-c_.soft_pwm * (x1_ - to_open), lo, hi);
-        status |= ServoStatus::soft_landing;
+      // the speed profile towards the stop the valve moves to: v_land + sqrt(2 a d), d the
+      // distance still to go; faster than the profile, braking only. Below soft_min_speed
+      // (>= 0) neither profile can engage, and its square root is not taken.
+      if (-x1_ > c_.soft_min_speed) {
+        const T ahead = x2_ + x1_ * c_.soft_lookahead;
+        const T to_closed = c_.soft_speed + std::sqrt(T(2) * c_.soft_decel * std::max(ahead, T(0)));
+        if (-x1_ > to_closed) {
+          lo = std::clamp(c_.soft_pwm * (-x1_ - to_closed), lo, hi);
+          status |= ServoStatus::soft_landing;
+        }
+      } else if (x1_ > c_.soft_min_speed) {
+        const T ahead = x2_ + x1_ * c_.soft_lookahead;
+        const T to_open = c_.soft_speed + std::sqrt(T(2) * c_.soft_decel * std::max(T(1) - ahead, T(0)));
+        if (x1_ > to_open) {
+          hi = std::clamp(-c_.soft_pwm * (x1_ - to_open), lo, hi);
+          status |= ServoStatus::soft_landing;
+        }
       }
     }
     T u = std::clamp(v, lo, hi);
@@ -208,7 +213,7 @@ class WastegateServo {
       } else {
         seal = true;
         const T share = std::min(T(1), static_cast<T>(seal_count_) * c_.seal_ramp_step);
-        u = std::clamp(u - share * c_.seal_pwm, full_lo, full_hi);
+        u = std::clamp(u - share * c_.seal_pwm, c_.u_min, c_.u_max);
         status |= ServoStatus::sealing;
       }
     }
@@ -270,7 +275,8 @@ class WastegateServo {
   [[nodiscard]] const Coefficients& coefficients() const noexcept { return c_; }
 
  private:
-  void start_running(T raw) noexcept {
+  // out of line even in a flattened step: it runs once per start and has three callers
+  [[gnu::noinline, gnu::cold]] void start_running(T raw) noexcept {
     const T yn = (raw - raw_closed_) * inv_span_;
     const T y0 = std::isfinite(yn) ? std::clamp(yn, T(-0.5), T(1.5)) : T(0);
     c_.filter.reset(units::Ratio<T>::from_value(y0));
@@ -310,8 +316,10 @@ template <std::floating_point T>
   if (!(o.integral_time.value() > 0)) return make_error(Errc::invalid_argument, fn + "the integral time must be positive");
   if (!(o.integrator_limit >= 0) || !(o.integrator_deadband >= 0))
     return make_error(Errc::invalid_argument, fn + "the integrator limit and deadband must be >= 0");
-  if (!(o.soft_landing_speed > 0) || !(o.soft_landing_deceleration > 0) || !(o.soft_landing_lookahead.value() >= 0))
-    return make_error(Errc::invalid_argument, fn + "the soft-landing speed and deceleration must be positive, the lookahead >= 0");
+  if (!(o.soft_landing_speed > 0) || !(o.soft_landing_deceleration > 0) || !(o.soft_landing_lookahead.value() >= 0) ||
+      !(o.soft_landing_min_speed >= 0))
+    return make_error(Errc::invalid_argument,
+                      fn + "the soft-landing speed and deceleration must be positive, the lookahead and soft_landing_min_speed >= 0");
   if (!(o.seal_landed >= 0 && o.seal_landed <= o.seal_zone) || !(o.seal_ramp.value() >= 0))
     return make_error(Errc::invalid_argument, fn + "the seal's landed distance must be in [0, seal_zone], its ramp time >= 0");
   if (!(o.soft_landing_pwm >= 0) || !(o.seal_pwm >= 0) || !(o.seal_max_hold.value() >= 0))
@@ -340,12 +348,16 @@ template <std::floating_point T>
   if (design) *design = {*d, *lq, *kf};
   const double l2 = lq->K(0, 1);
   const double ki = std::isinf(o.integral_time.value()) ? 0.0 : l2 * ts / o.integral_time.value();
+  // the limits in T, and the motor input's range from them in T, as the step computed it
+  const T pwm_min = static_cast<T>(o.pwm_min), pwm_max = static_cast<T>(o.pwm_max), idle = static_cast<T>(o.pwm_idle);
+  const T polarity = o.motor_opens_with_positive_pwm ? T(1) : T(-1);
   typename WastegateServo<T>::Coefficients c{
       static_cast<T>(d->F(0, 0)), static_cast<T>(d->F(1, 0)), static_cast<T>(d->G(0, 0)), static_cast<T>(d->G(1, 0)),
       static_cast<T>(kf->M(0, 0)), static_cast<T>(kf->M(1, 0)), static_cast<T>(lq->K(0, 0)), static_cast<T>(l2),
       static_cast<T>(ki), static_cast<T>(o.integrator_limit), static_cast<T>(o.integrator_deadband),
-      static_cast<T>(o.integrator_zone), static_cast<T>(o.pwm_min), static_cast<T>(o.pwm_max), static_cast<T>(o.pwm_idle),
-      o.motor_opens_with_positive_pwm ? T(1) : T(-1), static_cast<T>(o.soft_landing_speed), static_cast<T>(o.soft_landing_deceleration),
+      static_cast<T>(o.integrator_zone), pwm_min, pwm_max, idle,
+      polarity, o.motor_opens_with_positive_pwm ? pwm_min - idle : idle - pwm_max,
+      o.motor_opens_with_positive_pwm ? pwm_max - idle : idle - pwm_min, static_cast<T>(o.soft_landing_speed), static_cast<T>(o.soft_landing_deceleration),
       static_cast<T>(o.soft_landing_lookahead.value()), static_cast<T>(o.soft_landing_pwm),
       static_cast<T>(o.soft_landing_min_speed), o.soft_landing, o.sealing, static_cast<T>(o.seal_setpoint),
       static_cast<T>(o.soft_landing ? o.seal_landed : o.seal_zone), static_cast<T>(o.seal_pwm),
