@@ -6,6 +6,7 @@
 #include "spool/cascade/boost_controller.hpp"
 #include "spool/compensator/empirical_compensator.hpp"
 #include "spool/control/conditional_integrator.hpp"
+#include "spool/detail/flatten.hpp"
 #include "spool/setpoint/zero_slope_setpoint.hpp"
 
 namespace spool::m4 {

@@ -10,6 +10,7 @@
 
 #include "boost_controller_inputs.hpp"
 #include "c_reference/from_controller.hpp"
+#include "spool/detail/flatten.hpp"
 
 #include <cstdint>
 #include <cstdio>
@@ -57,7 +58,8 @@ struct HandComposed {
   typename Controller::speed_loop_type::output speed_out{};
 
   explicit HandComposed(const Controller& c) : start(c) { reset(); }
-  output step(const input& s) noexcept {
+  // flattened as BoostController::step is (spool/detail/flatten.hpp)
+  SPOOL_FLATTEN output step(const input& s) noexcept {
     const CompensatorInput<T> op = Controller::compensator_input(s);
     if (servo.mode() != ServoMode::running) {
       speed.reset(units::Ratio<T>::from_value(T(1)), op);

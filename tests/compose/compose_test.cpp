@@ -80,6 +80,25 @@ TEST_CASE("every<N> runs its block on the first step and every N-th, holding its
   CHECK(e.step(in).calls == 1);
 }
 
+TEST_CASE("every<N>::step_lazily makes the block's input only on the steps that run it", "[compose][every]") {
+  auto lazy = every<3>(Counter<double>{2.0});
+  auto eager = every<3>(Counter<double>{2.0});
+  int made = 0;
+  for (int k = 0; k < 7; ++k) {
+    const Counter<double>::input in{units::Ratio<double>::from_value(static_cast<double>(k))};
+    const auto y = lazy.step_lazily([&]() noexcept {
+      ++made;
+      return in;
+    });
+    const auto z = eager.step(in);
+    INFO("step " << k);
+    CHECK(made == k / 3 + 1);  // steps 0, 3 and 6
+    CHECK(y.calls == z.calls);
+    CHECK(y.command.value() == z.command.value());
+    CHECK(lazy.ran() == eager.ran());
+  }
+}
+
 TEST_CASE("a divided block inside a cascade drives the fast inner block with its held command", "[compose][every][cascade]") {
   Counter<float> slow{10.0f}, fast{1.0f};
   auto c = cascade(every<4>(slow), fast);

@@ -44,6 +44,7 @@
 #include "spool/compose/cascade.hpp"
 #include "spool/compose/every.hpp"
 #include "spool/control/speed_controller.hpp"
+#include "spool/detail/flatten.hpp"
 #include "spool/servo/wastegate_servo.hpp"
 
 namespace spool {
@@ -128,7 +129,7 @@ class BoostController {
  private:
   // step(s) is compiled without the supervisor's paths (its counts: docs/performance.md)
   template <bool Supervised>
-  [[nodiscard]] output step_with(const input& s, const authority& a) noexcept {
+  [[nodiscard]] SPOOL_FLATTEN output step_with(const input& s, const authority& a) noexcept {
     auto& slow = chain_.outer().block();
     // held by the servo (its search or fault: at the open wastegate) or by the supervisor (at a.position)
     const bool running = chain_.inner().mode() == ServoMode::running;
@@ -141,25 +142,25 @@ class BoostController {
       slow.outer().reset_correction();
       last_position_ = held_at;
     }
-    // the slow loops' inputs are filled only when they run; every member is a quantity, which
-    // starts at zero, but the servo's input may be a project's own: value-initialised
-    typename chain_type::input in;
-    in.inner = {};
-    if (chain_.outer().steps_to_next() == 0) {
-      in.outer.outer.request = {s.boost_pressure_request, s.air_flow_request, s.ambient_pressure, s.ambient_temperature};
-      in.outer.outer.boost_pressure = s.boost_pressure;
-      in.outer.outer.feedforward_only = Supervised && a.feedforward_only;
-      in.outer.outer.wastegate_position = units::Ratio<scalar>::from_value(last_position_);
-      in.outer.outer.turbo_speed = s.turbo_speed;
-      in.outer.inner.measurement = s.turbo_speed;
-      in.outer.inner.operating_point = compensator_input(s);
-    }
-    in.inner.raw_position = s.wastegate_raw_position;
-    const auto loops = chain_.outer().step(in.outer);
-    // the chain's routing, with the held position in place of the speed loop's
+    // the slow loops' input is gathered only on the steps that run them
+    const auto loops = chain_.outer().step_lazily([&]() noexcept {
+      typename slow_loops_type::input in;
+      in.outer.request = {s.boost_pressure_request, s.air_flow_request, s.ambient_pressure, s.ambient_temperature};
+      in.outer.boost_pressure = s.boost_pressure;
+      in.outer.feedforward_only = Supervised && a.feedforward_only;
+      in.outer.wastegate_position = units::Ratio<scalar>::from_value(last_position_);
+      in.outer.turbo_speed = s.turbo_speed;
+      in.inner.measurement = s.turbo_speed;
+      in.inner.operating_point = compensator_input(s);
+      return in;
+    });
+    // the chain's routing, with the held position in place of the speed loop's; the servo's
+    // input may be a project's own: value-initialised
     const units::Ratio<scalar> position = reported ? units::Ratio<scalar>::from_value(held_at) : loops.inner.position;
-    Servo::reference_of(in.inner) = position;
-    const auto servo = chain_.inner().step(in.inner);
+    typename Servo::input servo_in{};
+    servo_in.raw_position = s.wastegate_raw_position;
+    Servo::reference_of(servo_in) = position;
+    const auto servo = chain_.inner().step(servo_in);
     last_position_ = position.value();
     return {servo.duty,
             position,

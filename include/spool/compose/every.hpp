@@ -45,10 +45,18 @@ class Every {
   explicit Every(const B& block) noexcept : block_(block) { hold(output{}); }
 
   [[nodiscard]] output step(const input& in) noexcept {
+    return step_lazily([&in]() noexcept -> const input& { return in; });
+  }
+
+  /// step() with the input made by `make_input()` only on the steps that run the block: a
+  /// caller that gathers the block's input from its own signals gathers it one step in N.
+  template <class MakeInput>
+    requires std::is_nothrow_invocable_v<MakeInput&>
+  [[nodiscard]] output step_lazily(MakeInput&& make_input) noexcept {
     ran_ = phase_ == 0;
     phase_ = phase_ + 1 == N ? 0 : phase_ + 1;
     if (ran_) {
-      const output y = block_.step(in);
+      const output y = block_.step(make_input());
       hold(y);
       return y;
     }
