@@ -124,7 +124,7 @@ class WastegateServo {
     T i_limit, i_deadband, i_zone;
     T pwm_min, pwm_max, idle, polarity;
     T u_min, u_max;           ///< the motor input's range, + towards open: polarity (d - idle) for d in [pwm_min, pwm_max]
-    T soft_speed, soft_decel, soft_lookahead, soft_pwm, soft_min_speed;
+    T soft_speed, soft_decel, soft_lookahead, soft_pwm, soft_min_speed;  ///< soft_min_speed >= 0 (the step relies on it)
     bool soft_landing, sealing;
     T seal_setpoint, seal_start;  ///< sealing starts within seal_start of the seat (seal_landed with soft landing)
     T seal_pwm, seal_ramp_step;   ///< the push builds up by seal_ramp_step of seal_pwm per sample (1 without soft landing)
