@@ -348,16 +348,18 @@ template <std::floating_point T>
   if (design) *design = {*d, *lq, *kf};
   const double l2 = lq->K(0, 1);
   const double ki = std::isinf(o.integral_time.value()) ? 0.0 : l2 * ts / o.integral_time.value();
-  // the limits in T, and the motor input's range from them in T, as the step computed it
+  // the limits in T, and the motor input's range (+ towards open) from them in T
   const T pwm_min = static_cast<T>(o.pwm_min), pwm_max = static_cast<T>(o.pwm_max), idle = static_cast<T>(o.pwm_idle);
-  const T polarity = o.motor_opens_with_positive_pwm ? T(1) : T(-1);
+  const bool opens_positive = o.motor_opens_with_positive_pwm;
+  const T polarity = opens_positive ? T(1) : T(-1);
+  const T u_min = opens_positive ? pwm_min - idle : idle - pwm_max;
+  const T u_max = opens_positive ? pwm_max - idle : idle - pwm_min;
   typename WastegateServo<T>::Coefficients c{
       static_cast<T>(d->F(0, 0)), static_cast<T>(d->F(1, 0)), static_cast<T>(d->G(0, 0)), static_cast<T>(d->G(1, 0)),
       static_cast<T>(kf->M(0, 0)), static_cast<T>(kf->M(1, 0)), static_cast<T>(lq->K(0, 0)), static_cast<T>(l2),
       static_cast<T>(ki), static_cast<T>(o.integrator_limit), static_cast<T>(o.integrator_deadband),
-      static_cast<T>(o.integrator_zone), pwm_min, pwm_max, idle,
-      polarity, o.motor_opens_with_positive_pwm ? pwm_min - idle : idle - pwm_max,
-      o.motor_opens_with_positive_pwm ? pwm_max - idle : idle - pwm_min, static_cast<T>(o.soft_landing_speed), static_cast<T>(o.soft_landing_deceleration),
+      static_cast<T>(o.integrator_zone), pwm_min, pwm_max, idle, polarity, u_min, u_max,
+      static_cast<T>(o.soft_landing_speed), static_cast<T>(o.soft_landing_deceleration),
       static_cast<T>(o.soft_landing_lookahead.value()), static_cast<T>(o.soft_landing_pwm),
       static_cast<T>(o.soft_landing_min_speed), o.soft_landing, o.sealing, static_cast<T>(o.seal_setpoint),
       static_cast<T>(o.soft_landing ? o.seal_landed : o.seal_zone), static_cast<T>(o.seal_pwm),
