@@ -8,6 +8,7 @@ add_executable(spool_tests
   support/allocation_guard.cpp
   reference/linear_core_reference.cpp
   units_test.cpp
+  limits_test.cpp
   block_test.cpp
   expected_test.cpp
   allocation_guard_test.cpp

@@ -12,6 +12,7 @@
 #include "spool/control/pid.hpp"
 #include "spool/control/speed_controller.hpp"
 #include "spool/control/state_space.hpp"
+#include "spool/detail/limits.hpp"
 #include "spool/detect/cusum.hpp"
 #include "spool/setpoint/map_setpoint.hpp"
 #include "spool/setpoint/physical_setpoint.hpp"
@@ -20,7 +21,6 @@
 #include "spool/turbo/turbine.hpp"
 #include "spool/turbo/wastegate.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -87,8 +87,8 @@ struct HandWrittenPid {
       primed = true;
       return {ul, vl};
     }
-    const T u = std::clamp(v, lo, hi);
-    i = std::clamp(in_ + kb * (u - v), ilo, ihi);
+    const T u = spool::detail::clamp(v, lo, hi);
+    i = spool::detail::clamp(in_ + kb * (u - v), ilo, ihi);
     d = dd;
     dp = din;
     primed = true;

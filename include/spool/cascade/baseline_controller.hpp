@@ -19,7 +19,6 @@
 // non-finite input holds the PID (pid.hpp) and the table clamps its inputs (table.hpp).
 #pragma once
 
-#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -30,6 +29,7 @@
 #include "spool/compose/every.hpp"
 #include "spool/control/imc.hpp"
 #include "spool/control/pid.hpp"
+#include "spool/detail/limits.hpp"
 #include "spool/ident/process_models.hpp"
 #include "spool/maps/table.hpp"
 #include "spool/servo/wastegate_servo.hpp"
@@ -61,7 +61,7 @@ class BaselineBoostLoop {
     const T ff = table_(in.engine_speed.value(), in.boost_pressure_request.value());
     const T trim = pid_.step({in.boost_pressure_request, in.boost_pressure}).u.value();
     const T sum = ff + trim;
-    const T u = std::isfinite(sum) ? std::clamp(sum, T(0), T(1)) : T(1);
+    const T u = std::isfinite(sum) ? detail::clamp(sum, T(0), T(1)) : T(1);
     return {units::Ratio<T>::from_value(u), units::Ratio<T>::from_value(ff), units::Ratio<T>::from_value(trim)};
   }
   void reset() noexcept { pid_.reset(); }

@@ -34,7 +34,6 @@
 // [0, 1] (each block holds or limits on a non-finite input).
 #pragma once
 
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -45,6 +44,7 @@
 #include "spool/compose/every.hpp"
 #include "spool/control/speed_controller.hpp"
 #include "spool/detail/flatten.hpp"
+#include "spool/detail/limits.hpp"
 #include "spool/servo/wastegate_servo.hpp"
 
 namespace spool {
@@ -134,7 +134,7 @@ class BoostController {
     // held by the servo (its search or fault: at the open wastegate) or by the supervisor (at a.position)
     const bool running = chain_.inner().mode() == ServoMode::running;
     const bool imposed = Supervised && running && a.hold_position;
-    const scalar held_at = imposed && std::isfinite(a.position) ? std::clamp(a.position, scalar(0), scalar(1)) : scalar(1);
+    const scalar held_at = imposed && std::isfinite(a.position) ? detail::clamp(a.position, scalar(0), scalar(1)) : scalar(1);
     // what the supervisor holds is what is reported, in any mode of the servo (open unless running)
     const bool reported = Supervised && a.hold_position;
     if (!running || imposed) {

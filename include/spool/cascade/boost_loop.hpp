@@ -31,13 +31,13 @@
 // sum is clamped, so the reference is always finite and within [0, ceiling].
 #pragma once
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <type_traits>
 
 #include "spool/block.hpp"
 #include "spool/compose/ports.hpp"
+#include "spool/detail/limits.hpp"
 #include "spool/setpoint/setpoint_ports.hpp"
 #include "spool/units.hpp"
 
@@ -109,7 +109,7 @@ class BoostLoop {
   [[nodiscard]] output step(const input& in) noexcept {
     const scalar ff = f1_.step(in.request).turbo_speed.value();
     // the inner loop in transient: the speed far from the reference with the correction as it stands
-    const bool transient = std::abs(std::clamp(ff + comp_, scalar(0), ceiling_) - in.turbo_speed.value()) > band_;
+    const bool transient = std::abs(detail::clamp(ff + comp_, scalar(0), ceiling_) - in.turbo_speed.value()) > band_;
     typename Correction::input ci{};
     ci.reference = in.request.boost_pressure_request;
     ci.measurement = in.boost_pressure;
@@ -124,7 +124,8 @@ class BoostLoop {
     }
     const scalar comp = comp_;
     const scalar sum = ff + comp;
-    const scalar ref = std::isfinite(sum) ? std::clamp(sum, scalar(0), ceiling_) : std::clamp(ff, scalar(0), ceiling_);
+    const scalar ref =
+        std::isfinite(sum) ? detail::clamp(sum, scalar(0), ceiling_) : detail::clamp(ff, scalar(0), ceiling_);
     const scalar applied = ref - ff;
     if constexpr (detail::tracks_applied_output<Correction>)
       if (applied != comp && !in.feedforward_only) f_boost_.track(command_type<Correction>::from_value(applied));

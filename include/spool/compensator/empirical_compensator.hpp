@@ -11,12 +11,12 @@
 // fit_empirical_compensator() (spool/compensator/fit_empirical_compensator.hpp).
 #pragma once
 
-#include <algorithm>
 #include <cmath>
 #include <concepts>
 #include <string>
 
 #include "spool/compensator/compensator.hpp"
+#include "spool/detail/limits.hpp"
 #include "spool/expected.hpp"
 #include "spool/units.hpp"
 
@@ -41,7 +41,7 @@ class EmpiricalCompensator {
 
   /// f_turb (4.35).
   [[nodiscard]] units::AngularVelocity<T> speed(units::Ratio<T> position, const CompensatorInput<T>& op) const noexcept {
-    const T u = std::isnan(position.value()) ? T(1) : std::clamp(position.value(), T(0), T(1));
+    const T u = std::isnan(position.value()) ? T(1) : detail::clamp(position.value(), T(0), T(1));
     const Laws l = laws(op);
     return units::AngularVelocity<T>::from_value(l.a * std::exp(-b_ * u) + l.c);
   }
@@ -55,7 +55,7 @@ class EmpiricalCompensator {
       return {units::Ratio<T>::from_value(T(1)), units::AngularVelocity<T>::from_value(w_open), CompensatorSaturation::open};
     if (!(w < w_closed))
       return {units::Ratio<T>::from_value(T(0)), units::AngularVelocity<T>::from_value(w_closed), CompensatorSaturation::closed};
-    const T u = std::clamp(-std::log((w - l.c) / l.a) / b_, T(0), T(1));
+    const T u = detail::clamp(-std::log((w - l.c) / l.a) / b_, T(0), T(1));
     return {units::Ratio<T>::from_value(u), speed, CompensatorSaturation::none};
   }
 
@@ -76,7 +76,7 @@ class EmpiricalCompensator {
     T a, c;
   };
   [[nodiscard]] Laws laws(const CompensatorInput<T>& op) const noexcept {
-    const T m = std::isnan(op.air_flow.value()) ? m_min_ : std::clamp(op.air_flow.value(), m_min_, m_max_);
+    const T m = std::isnan(op.air_flow.value()) ? m_min_ : detail::clamp(op.air_flow.value(), m_min_, m_max_);
     return {a1_ * m + a2_, c1_ * m + c2_};
   }
 

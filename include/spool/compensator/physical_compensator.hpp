@@ -21,7 +21,6 @@
 // RestrictionTurbine); the parameters come from fit_physical_compensator().
 #pragma once
 
-#include <algorithm>
 #include <array>
 #include <cmath>
 #include <concepts>
@@ -31,6 +30,7 @@
 #include <utility>
 
 #include "spool/compensator/compensator.hpp"
+#include "spool/detail/limits.hpp"
 #include "spool/expected.hpp"
 #include "spool/turbo/turbine.hpp"
 #include "spool/turbo/wastegate.hpp"
@@ -127,7 +127,7 @@ class PhysicalCompensator {
   /// It stops when the bracket is a few ulps wide, after at most `max_steps` steps.
   [[nodiscard]] units::AngularVelocity<T> speed(units::Ratio<T> position, const CompensatorInput<T>& op) const noexcept {
     if (!valid(op)) return units::AngularVelocity<T>::from_value(T(0));
-    const T u = std::isnan(position.value()) ? T(1) : std::clamp(position.value(), T(0), T(1));
+    const T u = std::isnan(position.value()) ? T(1) : detail::clamp(position.value(), T(0), T(1));
     const Exhaust e = exhaust(op);
     T lo = T(0), hi = w_max_;
     T g_lo = std::numeric_limits<T>::infinity(), g_hi = unclamped_position(hi, e) - u;
@@ -163,10 +163,10 @@ class PhysicalCompensator {
                                                 const CompensatorInput<T>& op) const noexcept {
     const T w = speed_request.value();
     if (!valid(op) || !std::isfinite(w)) return at_end(T(1), op);
-    const T u = unclamped_position(std::clamp(w, T(0), w_max_), exhaust(op));
+    const T u = unclamped_position(detail::clamp(w, T(0), w_max_), exhaust(op));
     if (!(u < T(1))) return at_end(T(1), op);  // NaN included
     if (!(u > T(0))) return at_end(T(0), op);
-    return {units::Ratio<T>::from_value(u), units::AngularVelocity<T>::from_value(std::clamp(w, T(0), w_max_)),
+    return {units::Ratio<T>::from_value(u), units::AngularVelocity<T>::from_value(detail::clamp(w, T(0), w_max_)),
             CompensatorSaturation::none};
   }
 

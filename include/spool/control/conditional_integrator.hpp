@@ -24,13 +24,13 @@
 // Run time: a non-finite input holds the output and the state.
 #pragma once
 
-#include <algorithm>
 #include <cmath>
 #include <concepts>
 #include <cstdint>
 #include <string>
 
 #include "spool/block.hpp"
+#include "spool/detail/limits.hpp"
 #include "spool/expected.hpp"
 #include "spool/units.hpp"
 
@@ -77,7 +77,7 @@ class ConditionalIntegrator {
   static constexpr const auto& command_of(const output& out) noexcept { return out.correction; }
 
   constexpr void reset() noexcept {
-    i_ = std::clamp(T(0), c_.out_min, c_.out_max);
+    i_ = detail::clamp(T(0), c_.out_min, c_.out_max);
     blocked_count_ = 0;
   }
 
@@ -93,11 +93,11 @@ class ConditionalIntegrator {
     const bool blocked = (u <= c_.closed_limit && e > T(0)) || (u >= c_.open_limit && e < T(0));
     if (blocked) {
       if (blocked_count_ < c_.hold_samples) ++blocked_count_;
-      if (blocked_count_ >= c_.hold_samples) i_ = std::clamp(T(0), c_.out_min, c_.out_max);
+      if (blocked_count_ >= c_.hold_samples) i_ = detail::clamp(T(0), c_.out_min, c_.out_max);
     } else {
       blocked_count_ = 0;
       const T next = i_ + c_.ki_ts * e;
-      if (Integrate && std::isfinite(next)) i_ = std::clamp(next, c_.out_min, c_.out_max);
+      if (Integrate && std::isfinite(next)) i_ = detail::clamp(next, c_.out_min, c_.out_max);
     }
     return {output_signal::from_value(i_), blocked};
   }

@@ -25,13 +25,13 @@
 // last output.
 #pragma once
 
-#include <algorithm>
 #include <cmath>
 #include <concepts>
 #include <string>
 
 #include "spool/block.hpp"
 #include "spool/control/imc.hpp"
+#include "spool/detail/limits.hpp"
 #include "spool/expected.hpp"
 #include "spool/units.hpp"
 
@@ -79,8 +79,8 @@ class Pid {
   constexpr void track(output_signal applied) noexcept {
     const T a = applied.value();
     if (!std::isfinite(a)) return;
-    i_ = std::clamp(i_ + c_.kb * (a - u_), c_.i_min, c_.i_max);
-    u_ = std::clamp(a, c_.u_min, c_.u_max);
+    i_ = detail::clamp(i_ + c_.kb * (a - u_), c_.i_min, c_.i_max);
+    u_ = detail::clamp(a, c_.u_min, c_.u_max);
   }
 
   /// Moves the integrator by `delta` (within its range): a feedforward that enters through the
@@ -88,7 +88,7 @@ class Pid {
   /// sum (an output held for a non-finite input does not).
   constexpr void shift(output_signal delta) noexcept {
     const T d = delta.value();
-    if (std::isfinite(d)) i_ = std::clamp(i_ + d, c_.i_min, c_.i_max);
+    if (std::isfinite(d)) i_ = detail::clamp(i_ + d, c_.i_min, c_.i_max);
   }
 
   /// Ports for spool::cascade (spool/compose/ports.hpp).
@@ -96,7 +96,7 @@ class Pid {
   static constexpr const auto& command_of(const output& out) noexcept { return out.u; }
 
   constexpr void reset() noexcept {
-    i_ = std::clamp(T(0), c_.i_min, c_.i_max);
+    i_ = detail::clamp(T(0), c_.i_min, c_.i_max);
     d_ = 0;
     d_prev_ = 0;
     v_ = u_ = i_;
@@ -107,8 +107,8 @@ class Pid {
   constexpr void reset(output_signal u0) noexcept {
     reset();
     if (!std::isfinite(u0.value())) return;
-    v_ = u_ = std::clamp(u0.value(), c_.u_min, c_.u_max);
-    i_ = std::clamp(u_, c_.i_min, c_.i_max);
+    v_ = u_ = detail::clamp(u0.value(), c_.u_min, c_.u_max);
+    i_ = detail::clamp(u_, c_.i_min, c_.i_max);
   }
 
   [[nodiscard]] constexpr const Coefficients& coefficients() const noexcept { return c_; }
@@ -132,8 +132,8 @@ class Pid {
       primed_ = true;
       return held();
     }
-    const T u = std::clamp(v, c_.u_min, c_.u_max);
-    i_ = Integrate ? std::clamp(i + c_.kb * (u - v), c_.i_min, c_.i_max) : i;
+    const T u = detail::clamp(v, c_.u_min, c_.u_max);
+    i_ = Integrate ? detail::clamp(i + c_.kb * (u - v), c_.i_min, c_.i_max) : i;
     d_ = d;
     d_prev_ = d_in;
     primed_ = true;

@@ -33,13 +33,13 @@
 // operating point, which moves with the air flow, is enforced by the inverse.
 #pragma once
 
-#include <algorithm>
 #include <cmath>
 #include <concepts>
 
 #include "spool/block.hpp"
 #include "spool/compensator/compensator.hpp"
 #include "spool/control/pid.hpp"
+#include "spool/detail/limits.hpp"
 #include "spool/expected.hpp"
 #include "spool/units.hpp"
 
@@ -81,7 +81,7 @@ class SpeedController {
       const scalar r = in.reference.value();
       if (std::isfinite(r)) {
         const auto& c = pid_.coefficients();
-        const scalar rc = std::clamp(r, c.u_min, c.u_max);
+        const scalar rc = detail::clamp(r, c.u_min, c.u_max);
         if (primed_) pid_.shift(units::AngularVelocity<scalar>::from_value(rc - last_reference_));
         last_reference_ = rc;
         primed_ = true;

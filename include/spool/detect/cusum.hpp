@@ -17,12 +17,12 @@
 // (r = -1 in the threshold test) or is ignored (direct residual).
 #pragma once
 
-#include <algorithm>
 #include <cmath>
 #include <concepts>
 #include <string>
 
 #include "spool/block.hpp"
+#include "spool/detail/limits.hpp"
 #include "spool/expected.hpp"
 
 namespace spool {
@@ -68,7 +68,7 @@ class Cusum {
       if (!std::isfinite(in.residual)) return {t_, alarm_};
       r = in.residual;
     }
-    t_ = std::clamp(t_ + r - c_.drift, T(0), c_.threshold);
+    t_ = detail::clamp(t_ + r - c_.drift, T(0), c_.threshold);
     alarm_ = (c_.latch && alarm_) || t_ >= c_.threshold;
     return {t_, alarm_};
   }

@@ -21,12 +21,12 @@
 // Run time: noexcept, no heap; a non-finite duty counts as full duty.
 #pragma once
 
-#include <algorithm>
 #include <cmath>
 #include <concepts>
 #include <cstdint>
 #include <limits>
 
+#include "spool/detail/limits.hpp"
 #include "spool/safety/debounce.hpp"
 #include "spool/safety/fault_status.hpp"
 #include "spool/units.hpp"
@@ -70,9 +70,10 @@ class ActuatorMonitor {
     const bool behind = !(std::abs(in.set_point.value() - y) <= c_.tracking_band);
     const bool stalled = detail::debounce(stall_count_, behind && push > c_.push_duty, c_.no_movement_samples);
 
-    const T i = std::isfinite(in.current) ? in.current : c_.stall_current * std::min(push * c_.inv_drive_range, T(1));
+    const T i =
+        std::isfinite(in.current) ? in.current : c_.stall_current * detail::min(push * c_.inv_drive_range, T(1));
     const T heat = heat_ + (i * i - c_.continuous_current_squared) * c_.sample_time;
-    heat_ = std::isfinite(heat) ? std::clamp(heat, T(0), c_.heat_budget) : c_.heat_budget;  // a current off the scale: spent
+    heat_ = std::isfinite(heat) ? detail::clamp(heat, T(0), c_.heat_budget) : c_.heat_budget;  // a current off the scale: spent
 
     std::uint32_t f = 0;
     if (outside) f |= FaultStatus::wastegate_outside_stops;

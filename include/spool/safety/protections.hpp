@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "spool/detail/limits.hpp"
 #include "spool/expected.hpp"
 #include "spool/maps/map_data.hpp"
 #include "spool/maps/table.hpp"
@@ -139,7 +140,7 @@ class SurgeLimiter {
     if (!enabled_) return {in.boost_pressure_request, false};
     const T w = in.air_flow.value() * (c_.reference_pressure / p01) * std::sqrt(in.ambient_temperature.value() * c_.inv_reference_temperature);
     if (!std::isfinite(w)) return {in.boost_pressure_request, false};
-    const T p_max = p01 * (T(1) + c_.keep * (c_.zero_slope(std::max(w, T(0))) - T(1)));
+    const T p_max = p01 * (T(1) + c_.keep * (c_.zero_slope(detail::max(w, T(0))) - T(1)));
     if (!std::isfinite(p_max) || !(p_max > T(0)) || !(p_ref > p_max)) return {in.boost_pressure_request, false};
     return {units::Pressure<T>::from_value(p_max), true};
   }
@@ -181,7 +182,7 @@ template <std::floating_point T, std::size_t N>
     const double q = w.back() * static_cast<double>(i) / static_cast<double>(N - 1);
     std::size_t j = 1;
     while (j + 1 < w.size() && w[j] < q) ++j;
-    const double t = std::clamp((q - w[j - 1]) / (w[j] - w[j - 1]), 0.0, 1.0);
+    const double t = detail::clamp((q - w[j - 1]) / (w[j] - w[j - 1]), 0.0, 1.0);
     x[i] = q;
     y[i] = pi[j - 1] + t * (pi[j] - pi[j - 1]);
   }

@@ -42,7 +42,6 @@
 // limits and a position request in [0, 1].
 #pragma once
 
-#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -54,6 +53,7 @@
 #include "spool/compensator/compensator.hpp"
 #include "spool/control/imc.hpp"
 #include "spool/control/pid.hpp"
+#include "spool/detail/limits.hpp"
 #include "spool/detect/cusum.hpp"
 #include "spool/expected.hpp"
 #include "spool/ident/process_models.hpp"
@@ -180,7 +180,7 @@ class SupervisedBoostController {
         const T trim = c_.fallback.step({limited.boost_pressure_request, limited.boost_pressure}).u.value();
         // without a turbo speed the overspeed protection is blind: the speed asked of f_turb^-1
         // is kept under the cascade's ceiling instead (the compensator's model of the speed)
-        const T w = std::clamp(ff + trim, T(0), controller_.boost_loop().ceiling());
+        const T w = detail::clamp(ff + trim, T(0), controller_.boost_loop().ceiling());
         const auto u = f_turb.inverse(units::AngularVelocity<T>::from_value(std::isfinite(w) ? w : T(0)), op);
         fallback_position_ = u.position.value();
         // anti-windup: the PI is told the trim the limited position realises (Fig. 4.20)
@@ -297,7 +297,7 @@ inline Expected<std::uint32_t> samples_of(units::Time<double> t, units::Time<dou
   if (!std::isfinite(v)) return make_error(Errc::not_finite, std::string("design_supervised_boost_controller: ") + name + " is not finite");
   if (!(t.value() > 0)) return make_error(Errc::invalid_argument, std::string("design_supervised_boost_controller: ") + name + " must be positive");
   if (v > 4e9) return make_error(Errc::invalid_argument, std::string("design_supervised_boost_controller: ") + name + " is too long");
-  return static_cast<std::uint32_t>(std::max(1LL, std::llround(v)));
+  return static_cast<std::uint32_t>(detail::max(1LL, std::llround(v)));
 }
 }  // namespace detail
 
@@ -381,7 +381,7 @@ template <class Supervised>
        static_cast<T>(o.min_air_flow.value()), *low, *high});
 
   const auto& servo = controller.servo().coefficients();
-  const double idle = servo.idle, drive = std::max(static_cast<double>(servo.pwm_max) - idle, idle - static_cast<double>(servo.pwm_min));
+  const double idle = servo.idle, drive = detail::max(static_cast<double>(servo.pwm_max) - idle, idle - static_cast<double>(servo.pwm_min));
   if (!(drive > 0)) return err(Errc::invalid_argument, "the servo's PWM range leaves no drive from idle");
   c.actuator = ActuatorMonitor<T>({static_cast<T>(o.stop_margin), n_outside, static_cast<T>(o.tracking_band), static_cast<T>(o.push_duty), n_stall,
                                    static_cast<T>(idle), static_cast<T>(1.0 / drive), static_cast<T>(o.stall_current),

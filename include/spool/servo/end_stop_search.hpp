@@ -17,7 +17,6 @@
 // "moving" for the CUSUM and is left out of the filter.
 #pragma once
 
-#include <algorithm>
 #include <array>
 #include <cmath>
 #include <concepts>
@@ -27,6 +26,7 @@
 #include <string>
 
 #include "spool/control/lowpass.hpp"
+#include "spool/detail/limits.hpp"
 #include "spool/detect/cusum.hpp"
 #include "spool/expected.hpp"
 #include "spool/units.hpp"
@@ -90,12 +90,12 @@ class EndStopSearch {
         primed_ = true;
       }
       const T y = c_.filter.step({units::Ratio<T>::from_value(raw)}).y.value();
-      lo_ = std::min(lo_, y);
-      hi_ = std::max(hi_, y);
+      lo_ = detail::min(lo_, y);
+      hi_ = detail::max(hi_, y);
       if (filled_ == window) derivative = (y - history_[head_]) / (T(window) * c_.ts);
       history_[head_] = y;
       head_ = (head_ + 1) % window;
-      filled_ = std::min(filled_ + 1, window);
+      filled_ = detail::min(filled_ + 1, window);
       last_ = y;
     }
     if (!c_.cusum.step({derivative}).alarm) return state_ == EndStopSearchState::up_sweep ? c_.sweep_pwm : -c_.sweep_pwm;

@@ -32,7 +32,6 @@
 
 #include <Eigen/Dense>
 
-#include <algorithm>
 #include <cmath>
 #include <concepts>
 #include <cstdint>
@@ -43,6 +42,7 @@
 #include "spool/control/kalman.hpp"
 #include "spool/control/lowpass.hpp"
 #include "spool/control/lqr.hpp"
+#include "spool/detail/limits.hpp"
 #include "spool/expected.hpp"
 #include "spool/linalg/zoh.hpp"
 #include "spool/units.hpp"
@@ -166,9 +166,9 @@ class WastegateServo {
     }
     // a reading far outside the learned travel is limited to it (its diagnosis is the fault monitor's)
     const T y_raw = (raw - raw_closed_) * inv_span_;
-    if (std::isfinite(y_raw)) y_ = c_.filter.step({units::Ratio<T>::from_value(std::clamp(y_raw, T(-0.5), T(1.5)))}).y.value();
+    if (std::isfinite(y_raw)) y_ = c_.filter.step({units::Ratio<T>::from_value(detail::clamp(y_raw, T(-0.5), T(1.5)))}).y.value();
     const T r_in = in.set_point.value();
-    if (std::isfinite(r_in)) r_ = std::clamp(r_in, T(0), T(1));
+    if (std::isfinite(r_in)) r_ = detail::clamp(r_in, T(0), T(1));
     // 3. Kalman update (current estimator)
     const T e_obs = y_ - x2_;
     x1_ += c_.m1 * e_obs;
@@ -184,21 +184,21 @@ class WastegateServo {
       // (>= 0) neither profile can engage, and its square root is not taken.
       if (-x1_ > c_.soft_min_speed) {
         const T ahead = x2_ + x1_ * c_.soft_lookahead;
-        const T to_closed = c_.soft_speed + std::sqrt(T(2) * c_.soft_decel * std::max(ahead, T(0)));
+        const T to_closed = c_.soft_speed + std::sqrt(T(2) * c_.soft_decel * detail::max(ahead, T(0)));
         if (-x1_ > to_closed) {
-          lo = std::clamp(c_.soft_pwm * (-x1_ - to_closed), lo, hi);
+          lo = detail::clamp(c_.soft_pwm * (-x1_ - to_closed), lo, hi);
           status |= ServoStatus::soft_landing;
         }
       } else if (x1_ > c_.soft_min_speed) {
         const T ahead = x2_ + x1_ * c_.soft_lookahead;
-        const T to_open = c_.soft_speed + std::sqrt(T(2) * c_.soft_decel * std::max(T(1) - ahead, T(0)));
+        const T to_open = c_.soft_speed + std::sqrt(T(2) * c_.soft_decel * detail::max(T(1) - ahead, T(0)));
         if (x1_ > to_open) {
-          hi = std::clamp(-c_.soft_pwm * (x1_ - to_open), lo, hi);
+          hi = detail::clamp(-c_.soft_pwm * (x1_ - to_open), lo, hi);
           status |= ServoStatus::soft_landing;
         }
       }
     }
-    T u = std::clamp(v, lo, hi);
+    T u = detail::clamp(v, lo, hi);
     if (u != v) status |= ServoStatus::saturated;
     // 5. sealing
     const bool closed_request = r_ <= c_.seal_setpoint;
@@ -212,8 +212,8 @@ class WastegateServo {
         seal_backed_off_ = true;
       } else {
         seal = true;
-        const T share = std::min(T(1), static_cast<T>(seal_count_) * c_.seal_ramp_step);
-        u = std::clamp(u - share * c_.seal_pwm, c_.u_min, c_.u_max);
+        const T share = detail::min(T(1), static_cast<T>(seal_count_) * c_.seal_ramp_step);
+        u = detail::clamp(u - share * c_.seal_pwm, c_.u_min, c_.u_max);
         status |= ServoStatus::sealing;
       }
     }
@@ -221,7 +221,7 @@ class WastegateServo {
     // conditional integration: not while sealing, not within the deadband, and not further
     // into a limit the output is already held at
     const bool pushing_limit = (u < v && e > T(0)) || (u > v && e < T(0));
-    if (!seal && std::abs(e) > c_.i_deadband && std::abs(e) < c_.i_zone && !pushing_limit) i_ = std::clamp(i_ + c_.ki * e, -c_.i_limit, c_.i_limit);
+    if (!seal && std::abs(e) > c_.i_deadband && std::abs(e) < c_.i_zone && !pushing_limit) i_ = detail::clamp(i_ + c_.ki * e, -c_.i_limit, c_.i_limit);
     // Kalman prediction with the u applied
     const T x1 = c_.f11 * x1_ + c_.g1 * u;
     const T x2 = c_.f21 * x1_ + x2_ + c_.g2 * u;
@@ -278,13 +278,13 @@ class WastegateServo {
   // out of line even in a flattened step: it runs once per start and has three callers
   [[gnu::noinline, gnu::cold]] void start_running(T raw) noexcept {
     const T yn = (raw - raw_closed_) * inv_span_;
-    const T y0 = std::isfinite(yn) ? std::clamp(yn, T(-0.5), T(1.5)) : T(0);
+    const T y0 = std::isfinite(yn) ? detail::clamp(yn, T(-0.5), T(1.5)) : T(0);
     c_.filter.reset(units::Ratio<T>::from_value(y0));
     y_ = x2_ = y0;
     x1_ = i_ = T(0);
     r_ = y0;
   }
-  [[nodiscard]] T clamp_duty(T d) const noexcept { return std::isfinite(d) ? std::clamp(d, c_.pwm_min, c_.pwm_max) : c_.fault_duty; }
+  [[nodiscard]] T clamp_duty(T d) const noexcept { return std::isfinite(d) ? detail::clamp(d, c_.pwm_min, c_.pwm_max) : c_.fault_duty; }
 
   Coefficients c_{};
   ServoMode mode_ = ServoMode::searching;
@@ -364,7 +364,7 @@ template <std::floating_point T>
       static_cast<T>(o.soft_landing_min_speed), o.soft_landing, o.sealing, static_cast<T>(o.seal_setpoint),
       static_cast<T>(o.soft_landing ? o.seal_landed : o.seal_zone), static_cast<T>(o.seal_pwm),
       static_cast<T>(o.soft_landing && o.seal_ramp.value() > 0 ? ts / o.seal_ramp.value() : 1.0), static_cast<long>(std::floor(o.seal_max_hold.value() / ts)),
-      static_cast<T>(std::clamp(o.fault_duty, o.pwm_min, o.pwm_max)), *filter, *search};
+      static_cast<T>(detail::clamp(o.fault_duty, o.pwm_min, o.pwm_max)), *filter, *search};
   return WastegateServo<T>(c);
 }
 

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "spool/block.hpp"
+#include "spool/detail/limits.hpp"
 #include "spool/expected.hpp"
 #include "spool/maps/map_data.hpp"
 #include "spool/setpoint/setpoint_ports.hpp"
@@ -59,15 +60,15 @@ class PhysicalSetpoint {
     const T energy = rho * cp_ * inlet_temperature * (std::pow(pressure_ratio, k_) - T(1));
     const T b = half_c2_over_c1_ * mass_flow;
     const T disc = b * b - (c3_ * mass_flow * mass_flow - energy) / c1_;
-    return -b + std::sqrt(std::max(disc, T(0)));
+    return -b + std::sqrt(detail::max(disc, T(0)));
   }
 
   [[nodiscard]] output step(const input& in) noexcept {
     const T p01 = in.inlet_pressure.value(), t01 = in.inlet_temperature.value();
     const T pi = in.boost_pressure_request.value() / p01;
     if (!(p01 > T(0)) || !(t01 > T(0)) || !std::isfinite(pi)) return held_.emit(std::numeric_limits<T>::quiet_NaN());
-    const T m = std::max(in.mass_flow_request.value(), T(0));
-    return held_.emit(speed(std::max(pi, T(1)), m, p01, t01));
+    const T m = detail::max(in.mass_flow_request.value(), T(0));
+    return held_.emit(speed(detail::max(pi, T(1)), m, p01, t01));
   }
   /// Ports for spool::cascade (spool/compose/ports.hpp).
   static constexpr auto& reference_of(input& in) noexcept { return in.boost_pressure_request; }

@@ -3,10 +3,10 @@
 // speed set point out.
 #pragma once
 
-#include <algorithm>
 #include <cmath>
 #include <concepts>
 
+#include "spool/detail/limits.hpp"
 #include "spool/units.hpp"
 
 namespace spool {
@@ -32,7 +32,7 @@ struct HeldSetpoint {
   T max_speed = T(0);  ///< set through set_ceiling(): finite and >= 0
   void set_ceiling(double w) noexcept { max_speed = std::isfinite(w) && w > 0 ? static_cast<T>(w) : T(0); }
   [[nodiscard]] SetpointOutput<T> emit(T w) noexcept {
-    if (std::isfinite(w)) last = std::clamp(w, T(0), max_speed);
+    if (std::isfinite(w)) last = detail::clamp(w, T(0), max_speed);
     return {units::AngularVelocity<T>::from_value(last)};
   }
 };

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "spool/block.hpp"
+#include "spool/detail/limits.hpp"
 #include "spool/expected.hpp"
 #include "spool/maps/map_data.hpp"
 #include "spool/setpoint/setpoint_ports.hpp"
@@ -53,7 +54,7 @@ class ZeroSlopeSetpoint {
 
   /// (4.16) in corrected speed, for a pressure ratio >= 1.
   [[nodiscard]] T corrected_speed(T pressure_ratio) const noexcept {
-    return w_max_ * std::pow(std::max((pressure_ratio - T(1)) * inv_span_, T(0)), inv_exponent_);
+    return w_max_ * std::pow(detail::max((pressure_ratio - T(1)) * inv_span_, T(0)), inv_exponent_);
   }
 
   [[nodiscard]] output step(const input& in) noexcept {
@@ -105,7 +106,7 @@ struct ZeroSlopePoint {
   std::vector<ZeroSlopePoint> z;
   for (const auto& l : map.lines) {
     double top = 0;
-    for (const auto& p : l.points) top = std::max(top, p.pressure_ratio);
+    for (const auto& p : l.points) top = detail::max(top, p.pressure_ratio);
     z.push_back({l.corrected_speed, top});
   }
   return z;
@@ -131,8 +132,8 @@ struct ZeroSlopeEstimate {
     return make_error(Errc::invalid_argument, "estimate_zero_slope_exponent: the overestimate limit must be finite and >= 0");
   double w_max = 0, pi_max = 0;
   for (const auto& l : map.lines) {
-    w_max = std::max(w_max, l.corrected_speed.value());
-    for (const auto& p : l.points) pi_max = std::max(pi_max, p.pressure_ratio);
+    w_max = detail::max(w_max, l.corrected_speed.value());
+    for (const auto& p : l.points) pi_max = detail::max(pi_max, p.pressure_ratio);
   }
   if (!(pi_max > 1) || !(w_max > 0))
     return make_error(Errc::invalid_argument, "estimate_zero_slope_exponent: " + map.source + ": no pressure ratio above 1");
@@ -146,7 +147,7 @@ struct ZeroSlopeEstimate {
       const double w = w_max * std::pow((p.pressure_ratio - 1) / (pi_max - 1), 1.0 / e);
       const double r = w / p.corrected_speed.value() - 1.0;
       sum_sq += r * r;
-      worst_over = std::max(worst_over, r);
+      worst_over = detail::max(worst_over, r);
     }
   };
   // least squares: a scan, then golden-section refinement around the best cell
