@@ -134,7 +134,8 @@ class BoostController {
     // held by the servo (its search or fault: at the open wastegate) or by the supervisor (at a.position)
     const bool running = chain_.inner().mode() == ServoMode::running;
     const bool imposed = Supervised && running && a.hold_position;
-    const scalar held_at = imposed && std::isfinite(a.position) ? detail::clamp(a.position, scalar(0), scalar(1)) : scalar(1);
+    const scalar held_at =
+        imposed && std::isfinite(a.position) ? detail::clamp(a.position, scalar(0), scalar(1)) : scalar(1);
     // what the supervisor holds is what is reported, in any mode of the servo (open unless running)
     const bool reported = Supervised && a.hold_position;
     if (!running || imposed) {

@@ -2,15 +2,16 @@
 // std::clamp give (the same comparisons in the same order, so a NaN passes or is stopped in
 // the same way), by value instead of by reference.
 //
-// Why not the standard ones: a step limits its signals in forty places or so, and on a
-// Cortex-M4F each inlined clamp is a compare, a move of the flags and a conditional move for
-// each bound, some 20 bytes. In a build that optimises for size (-Os, where the compiler
-// defines __OPTIMIZE_SIZE__) these three are therefore kept out of line: every use is then a
-// call of a few bytes with its arguments already in the FPU registers, and the composed
-// controller's step shrinks by about a seventh for a few instructions more per limit
-// (docs/performance.md, "On a Cortex-M4F"). Elsewhere (-O2, -O3) they are inlined as the
-// standard ones are, to the same instructions. A project defines SPOOL_LIMITS_INLINING to
-// choose for itself: empty to let the compiler decide, or [[gnu::noinline]].
+// Why not the standard ones (docs/performance.md, "The composed controller" and "On a
+// Cortex-M4F"): g++ compiles a clamp by value as the C reference's clampf, a compare and a
+// branch for the lower bound and a minss for the upper, where std::clamp became a maxss and
+// minss pair; the composed step's slow steps count fewer instructions so. And a step limits its
+// signals in many places: where the compiler optimises for size (-Os, __OPTIMIZE_SIZE__)
+// these three stay out of line, each use a call with its arguments already in the FPU's
+// registers, which keeps the Cortex-M4F build within its 4 KiB for a few instructions more
+// per limit. Elsewhere they are inlined. A project chooses for itself by defining
+// SPOOL_LIMITS_INLINING (empty to let the compiler decide, or [[gnu::noinline]]), the same in
+// every translation unit of a program, since it changes these templates' definitions.
 #pragma once
 
 #ifndef SPOOL_LIMITS_INLINING

@@ -73,7 +73,8 @@ class ActuatorMonitor {
     const T i =
         std::isfinite(in.current) ? in.current : c_.stall_current * detail::min(push * c_.inv_drive_range, T(1));
     const T heat = heat_ + (i * i - c_.continuous_current_squared) * c_.sample_time;
-    heat_ = std::isfinite(heat) ? detail::clamp(heat, T(0), c_.heat_budget) : c_.heat_budget;  // a current off the scale: spent
+    // a current off the scale: the budget spent
+    heat_ = std::isfinite(heat) ? detail::clamp(heat, T(0), c_.heat_budget) : c_.heat_budget;
 
     std::uint32_t f = 0;
     if (outside) f |= FaultStatus::wastegate_outside_stops;

@@ -381,7 +381,8 @@ template <class Supervised>
        static_cast<T>(o.min_air_flow.value()), *low, *high});
 
   const auto& servo = controller.servo().coefficients();
-  const double idle = servo.idle, drive = detail::max(static_cast<double>(servo.pwm_max) - idle, idle - static_cast<double>(servo.pwm_min));
+  const double idle = servo.idle, drive = detail::max(static_cast<double>(servo.pwm_max) - idle,
+                                                      idle - static_cast<double>(servo.pwm_min));
   if (!(drive > 0)) return err(Errc::invalid_argument, "the servo's PWM range leaves no drive from idle");
   c.actuator = ActuatorMonitor<T>({static_cast<T>(o.stop_margin), n_outside, static_cast<T>(o.tracking_band), static_cast<T>(o.push_duty), n_stall,
                                    static_cast<T>(idle), static_cast<T>(1.0 / drive), static_cast<T>(o.stall_current),

@@ -166,7 +166,8 @@ class WastegateServo {
     }
     // a reading far outside the learned travel is limited to it (its diagnosis is the fault monitor's)
     const T y_raw = (raw - raw_closed_) * inv_span_;
-    if (std::isfinite(y_raw)) y_ = c_.filter.step({units::Ratio<T>::from_value(detail::clamp(y_raw, T(-0.5), T(1.5)))}).y.value();
+    if (std::isfinite(y_raw))
+      y_ = c_.filter.step({units::Ratio<T>::from_value(detail::clamp(y_raw, T(-0.5), T(1.5)))}).y.value();
     const T r_in = in.set_point.value();
     if (std::isfinite(r_in)) r_ = detail::clamp(r_in, T(0), T(1));
     // 3. Kalman update (current estimator)
@@ -221,7 +222,8 @@ class WastegateServo {
     // conditional integration: not while sealing, not within the deadband, and not further
     // into a limit the output is already held at
     const bool pushing_limit = (u < v && e > T(0)) || (u > v && e < T(0));
-    if (!seal && std::abs(e) > c_.i_deadband && std::abs(e) < c_.i_zone && !pushing_limit) i_ = detail::clamp(i_ + c_.ki * e, -c_.i_limit, c_.i_limit);
+    if (!seal && std::abs(e) > c_.i_deadband && std::abs(e) < c_.i_zone && !pushing_limit)
+      i_ = detail::clamp(i_ + c_.ki * e, -c_.i_limit, c_.i_limit);
     // Kalman prediction with the u applied
     const T x1 = c_.f11 * x1_ + c_.g1 * u;
     const T x2 = c_.f21 * x1_ + x2_ + c_.g2 * u;
@@ -284,7 +286,9 @@ class WastegateServo {
     x1_ = i_ = T(0);
     r_ = y0;
   }
-  [[nodiscard]] T clamp_duty(T d) const noexcept { return std::isfinite(d) ? detail::clamp(d, c_.pwm_min, c_.pwm_max) : c_.fault_duty; }
+  [[nodiscard]] T clamp_duty(T d) const noexcept {
+    return std::isfinite(d) ? detail::clamp(d, c_.pwm_min, c_.pwm_max) : c_.fault_duty;
+  }
 
   Coefficients c_{};
   ServoMode mode_ = ServoMode::searching;
