@@ -5,7 +5,13 @@
 // solver, tolerances 1e-10) and prints each state's largest difference from it, relative to
 // the largest magnitude the state takes. Writes engine_closed_loop.csv and a plot.
 //
-//   engine_closed_loop [--seconds S] [--out DIR]      (S: the first S seconds of the 25 s cycle)
+//   engine_closed_loop [--seconds S] [--out DIR] [--ideal-sensors] [--replay]
+//
+// S: the first S seconds of the 25 s cycle. --ideal-sensors: every sensor without noise and
+// quantisation, in both plants. --replay: also drives the reference open loop with the fixed-step
+// plant's own commands, sample by sample, so that both integrate the same input: the
+// differences are then the fixed-step plant's integration error alone, without the closed
+// loop's sensitivity to them (docs/plant/engine.md, "Accuracy").
 #include <spool/plant/engine/reference_engine.hpp>
 #include <spool/plant/engine/steady_state.hpp>
 #include <spool/sim/closed_loop.hpp>
@@ -48,14 +54,29 @@ std::array<double, n_states> states_of(const ReferenceEngine& p) {
 int main(int argc, char** argv) {
   std::string out = ".";
   double seconds = 25.0;
+  bool ideal_sensors = false, replay = false;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--out") == 0 && i + 1 < argc) out = argv[++i];
     else if (std::strcmp(argv[i], "--seconds") == 0 && i + 1 < argc) seconds = std::atof(argv[++i]);
+    else if (std::strcmp(argv[i], "--ideal-sensors") == 0) ideal_sensors = true;
+    else if (std::strcmp(argv[i], "--replay") == 0) replay = true;
+    else {
+      std::fprintf(stderr, "engine_closed_loop: unknown or incomplete option %s\n", argv[i]);
+      return 2;
+    }
   }
   const MeanValueEngine engine;
   const DriveCycle cycle = wot_drive_cycle();
   seconds = std::clamp(seconds, 0.001, cycle.duration());
-  const TurbochargedEngineOptions options;
+  TurbochargedEngineOptions options;
+  if (ideal_sensors) {
+    auto& s = options.sensors;
+    for (SensorParameters* p : {&s.wastegate_position, &s.turbo_speed, &s.air_flow, &s.ambient_pressure,
+                                &s.ambient_temperature, &s.boost_pressure, &s.intake_pressure}) {
+      p->noise = 0.0;
+      p->resolution = 0.0;
+    }
+  }
   EngineInput u0;
   u0.engine_speed = 1500.0 * std::numbers::pi / 30.0;
   u0.throttle = 20.0;
@@ -73,15 +94,26 @@ int main(int argc, char** argv) {
     for (long k = 0; k < samples; ++k) plant.advance(loop(plant.measurements(), static_cast<double>(k) * 1e-3), 1e-3);
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
-  std::printf("closed loop (turbo-speed PI, wastegate servo, electric actuator, engine, sensors), %.1f s of the cycle:\n", seconds);
+  std::printf("closed loop (turbo-speed PI, wastegate servo, electric actuator, engine, %s), %.1f s of the cycle:\n",
+              ideal_sensors ? "ideal sensors" : "sensors", seconds);
   std::printf("  %.1f ms on one core, %.0f times faster than real time (best of three)\n\n", 1e3 * best, seconds / best);
 
   // 2. accuracy: the same loop on both plants, every state sampled at each controller period
   std::vector<std::string> names(state_names.begin(), state_names.end());
   names.insert(names.end(), {"turbo speed request", "wastegate request", "duty"});
-  auto trace_of = [&](auto& p) {
+  // the plant's commands, one per sample, kept from its run for --replay
+  std::vector<PlantInput> commands;
+  commands.reserve(static_cast<std::size_t>(samples) + 1);
+  auto trace_of = [&](auto& p, bool from_commands) {
     p.set_state(start, 1.0, {});
     auto loop = loop_design;
+    std::size_t k = 0;
+    auto controller = [&](const EngineMeasurements& m, double t) {
+      if (from_commands) return commands[std::min(k++, commands.size() - 1)];
+      const PlantInput u = loop(m, t);
+      commands.push_back(u);
+      return u;
+    };
     auto probe = [&loop, &cycle](double t, const auto& q, const PlantInput& cmd, std::span<double> row) {
       const auto z = states_of(q);
       std::copy(z.begin(), z.end(), row.begin());
@@ -89,27 +121,40 @@ int main(int argc, char** argv) {
       row[n_states + 1] = loop.position_request();
       row[n_states + 2] = cmd.wastegate_duty;
     };
-    return sim::run_closed_loop(p, loop, units::seconds(seconds), {}, names, probe).value();
+    return sim::run_closed_loop(p, controller, units::seconds(seconds), {}, names, probe).value();
   };
-  const sim::Trace fast = trace_of(plant);
+  // each state's largest difference, where it is, and the largest magnitude in the reference
+  auto print_differences = [](const sim::Trace& fast, const sim::Trace& ref) {
+    std::printf("  %-9s %12s %8s %12s %10s\n", "state", "max |diff|", "at [s]", "max |ref|", "relative");
+    double worst_engine = 0.0;
+    for (std::size_t j = 1; j <= n_states; ++j) {
+      double err = 0.0, at = 0.0, scale = 0.0;
+      for (std::size_t i = 0; i < fast.rows(); ++i) {
+        const double d = std::abs(fast.at(i, j) - ref.at(i, j));
+        if (d > err) {
+          err = d;
+          at = fast.at(i, 0);
+        }
+        scale = std::max(scale, std::abs(ref.at(i, j)));
+      }
+      if (j <= static_cast<std::size_t>(engine_states)) worst_engine = std::max(worst_engine, err / scale);
+      std::printf("  %-9s %12.4g %8.3f %12.4g %10.2e\n", fast.names[j].c_str(), err, at, scale, err / scale);
+    }
+    std::printf("  worst engine state: %.2e relative\n", worst_engine);
+  };
+  const sim::Trace fast = trace_of(plant, false);
   ReferenceEngine reference(engine, options);
   const auto t0 = std::chrono::steady_clock::now();
-  const sim::Trace ref = trace_of(reference);
+  const sim::Trace ref = trace_of(reference, false);
   const double ref_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("against the reference (Dormand-Prince 5(4), tolerances 1e-10: %ld evaluations, %.2f s):\n",
               reference.evaluations(), ref_time);
-  std::printf("  %-9s %12s %12s %10s\n", "state", "max |diff|", "max |ref|", "relative");
-  double worst_engine = 0.0;
-  for (std::size_t j = 1; j <= n_states; ++j) {
-    double err = 0.0, scale = 0.0;
-    for (std::size_t i = 0; i < fast.rows(); ++i) {
-      err = std::max(err, std::abs(fast.at(i, j) - ref.at(i, j)));
-      scale = std::max(scale, std::abs(ref.at(i, j)));
-    }
-    if (j <= static_cast<std::size_t>(engine_states)) worst_engine = std::max(worst_engine, err / scale);
-    std::printf("  %-9s %12.4g %12.4g %10.2e\n", fast.names[j].c_str(), err, scale, err / scale);
+  print_differences(fast, ref);
+  if (replay) {
+    ReferenceEngine open_loop(engine, options);
+    std::printf("\nagainst the reference driven by the plant's own commands (open loop, the same input):\n");
+    print_differences(fast, trace_of(open_loop, true));
   }
-  std::printf("  worst engine state: %.2e relative\n", worst_engine);
 
   const std::string stem = out + "/engine_closed_loop";
   if (!fast.write_csv(stem + ".csv")) return 1;
