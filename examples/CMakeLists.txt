@@ -43,6 +43,13 @@ if(SPOOL_BUILD_TESTS)
   set_tests_properties(example.engine_steps PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*engine_steps.csv" LABELS example)
   add_test(NAME example.engine_closed_loop COMMAND engine_closed_loop --seconds 6 --out ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(example.engine_closed_loop PROPERTIES PASS_REGULAR_EXPRESSION "worst engine state" LABELS example)
+  # its diagnostics: ideal sensors, and a second reference replaying the plant's own commands
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/replay)
+  add_test(NAME example.engine_closed_loop_replay
+           COMMAND engine_closed_loop --seconds 1 --replay --ideal-sensors --out ${CMAKE_CURRENT_BINARY_DIR}/replay)
+  set_tests_properties(example.engine_closed_loop_replay PROPERTIES
+                       PASS_REGULAR_EXPRESSION "ideal sensors.*driven by the plant's own commands.*worst engine state"
+                       LABELS example)
   add_test(NAME example.boost_step COMMAND boost_step --json --out ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(example.boost_step PROPERTIES PASS_REGULAR_EXPRESSION "\"physical_limit_t90_s\"" LABELS example)
   # the sweep (seven steps, four controllers each): not in the sanitizer preset, where it takes minutes

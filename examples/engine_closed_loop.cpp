@@ -3,15 +3,17 @@
 // wide-open throttle. Prints how many times faster than real time the fixed-step plant runs,
 // then runs the same loop on the reference (the coupled model under an adaptive Dormand-Prince
 // solver, tolerances 1e-10) and prints each state's largest difference from it, relative to
-// the largest magnitude the state takes. Writes engine_closed_loop.csv and a plot.
+// the largest magnitude the state takes, and when it is. Writes engine_closed_loop.csv and a
+// plot.
 //
 //   engine_closed_loop [--seconds S] [--out DIR] [--ideal-sensors] [--replay]
 //
 // S: the first S seconds of the 25 s cycle. --ideal-sensors: every sensor without noise and
-// quantisation, in both plants. --replay: also drives the reference open loop with the fixed-step
-// plant's own commands, sample by sample, so that both integrate the same input: the
-// differences are then the fixed-step plant's integration error alone, without the closed
-// loop's sensitivity to them (docs/plant/engine.md, "Accuracy").
+// quantisation (their lags and sampling kept), in both plants. --replay: also drives a second
+// reference open loop with the fixed-step plant's own commands, sample by sample, so that both
+// integrate the same input and the closed loop's sensitivity to small differences drops out.
+// Nothing corrects the open loop's drift, so it compares the first seconds best (--seconds 3;
+// docs/plant/engine.md, "Accuracy").
 #include <spool/plant/engine/reference_engine.hpp>
 #include <spool/plant/engine/steady_state.hpp>
 #include <spool/sim/closed_loop.hpp>
@@ -101,17 +103,17 @@ int main(int argc, char** argv) {
   // 2. accuracy: the same loop on both plants, every state sampled at each controller period
   std::vector<std::string> names(state_names.begin(), state_names.end());
   names.insert(names.end(), {"turbo speed request", "wastegate request", "duty"});
-  // the plant's commands, one per sample, kept from its run for --replay
+  // the fixed-step plant's commands, one per sample, kept from its run for --replay
+  enum class Commands { loop, loop_recorded, replayed };
   std::vector<PlantInput> commands;
-  commands.reserve(static_cast<std::size_t>(samples) + 1);
-  auto trace_of = [&](auto& p, bool from_commands) {
+  auto trace_of = [&](auto& p, Commands mode) {
     p.set_state(start, 1.0, {});
     auto loop = loop_design;
     std::size_t k = 0;
     auto controller = [&](const EngineMeasurements& m, double t) {
-      if (from_commands) return commands[std::min(k++, commands.size() - 1)];
+      if (mode == Commands::replayed) return commands[std::min(k++, commands.size() - 1)];
       const PlantInput u = loop(m, t);
-      commands.push_back(u);
+      if (mode == Commands::loop_recorded) commands.push_back(u);
       return u;
     };
     auto probe = [&loop, &cycle](double t, const auto& q, const PlantInput& cmd, std::span<double> row) {
@@ -142,10 +144,10 @@ int main(int argc, char** argv) {
     }
     std::printf("  worst engine state: %.2e relative\n", worst_engine);
   };
-  const sim::Trace fast = trace_of(plant, false);
+  const sim::Trace fast = trace_of(plant, Commands::loop_recorded);
   ReferenceEngine reference(engine, options);
   const auto t0 = std::chrono::steady_clock::now();
-  const sim::Trace ref = trace_of(reference, false);
+  const sim::Trace ref = trace_of(reference, Commands::loop);
   const double ref_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("against the reference (Dormand-Prince 5(4), tolerances 1e-10: %ld evaluations, %.2f s):\n",
               reference.evaluations(), ref_time);
@@ -153,7 +155,7 @@ int main(int argc, char** argv) {
   if (replay) {
     ReferenceEngine open_loop(engine, options);
     std::printf("\nagainst the reference driven by the plant's own commands (open loop, the same input):\n");
-    print_differences(fast, trace_of(open_loop, true));
+    print_differences(fast, trace_of(open_loop, Commands::replayed));
   }
 
   const std::string stem = out + "/engine_closed_loop";
