@@ -8,6 +8,7 @@ add_executable(spool_benchmarks
   actuator_bench.cpp
   engine_bench.cpp
   cascade_bench.cpp
+  safety_bench.cpp
 )
 target_link_libraries(spool_benchmarks PRIVATE spool::spool spool_compiled_design benchmark::benchmark_main)
 target_include_directories(spool_benchmarks PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

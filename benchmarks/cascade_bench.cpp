@@ -1,9 +1,15 @@
 // Google Benchmark of the composed boost controller's 1 ms step (boost loop, speed loop and
 // compensator every tenth step, the servo every step), float and double, with the servo's end
-// stops known. Wall time, for information.
+// stops known; of the same inside the supervisor (every monitor and protection at 1 ms), and of
+// the baseline (a wastegate table and a PID on boost pressure) with the same servo, both driven
+// by the instruction counts' closed-loop inputs. Wall time, for information.
 #include "bench_common.hpp"
 
 #include "boost_controller_setup.hpp"
+#include "spool/cascade/baseline_controller.hpp"
+#include "supervised_setup.hpp"
+
+#include <vector>
 
 namespace {
 
@@ -33,7 +39,47 @@ void BM_BoostController(benchmark::State& state) {
   }
 }
 
+// a controller stepped through the closed-loop inputs from a fixed start, restarted at their end
+template <class Controller, class T>
+void step_through(benchmark::State& state, const Controller& start, const std::vector<EcuSignals<T>>& inputs) {
+  auto c = start;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(c.step(inputs[k]));
+    benchmark::ClobberMemory();
+    if (++k == inputs.size()) {
+      state.PauseTiming();
+      c = start;
+      k = 0;
+      state.ResumeTiming();
+    }
+  }
+}
+
+template <class T>
+void BM_SupervisedController(benchmark::State& state) {
+  const auto s = spool::bench::make_supervised<T>();
+  step_through(state, s.controller, spool::bench::closed_loop_inputs<T>(s.controller, s.plant));
+}
+
+template <class T>
+void BM_BaselineController(benchmark::State& state) {
+  using B = BaselineController<T, 2, 2>;
+  // the small plant's steady wastegate positions for 150 and 200 kPa at every engine speed, and
+  // its path from wastegate position to boost pressure near 150 kPa (opening lowers it)
+  const auto table = make_table2d<T, 2, 2>({100.0, 600.0}, {150e3, 200e3}, {{{0.48, 0.02}, {0.48, 0.02}}}).value();
+  const auto d = design_baseline_controller<B>(table, {-8.8e4, 0.35, 0.05}, {16.0, ms(20.0), ms(2.0)}, BaselineTuning{}).value();
+  auto servo = d.controller.servo();
+  servo.reset(T(spool::bench::raw_closed), T(spool::bench::raw_open));
+  const B start(d.controller.loop(), servo);
+  step_through(state, start, spool::bench::closed_loop_inputs<T>(start));
+}
+
 }  // namespace
 
 SPOOL_BENCHMARK(BM_BoostController<float>)->Name("boost_controller/float/1ms_step");
 SPOOL_BENCHMARK(BM_BoostController<double>)->Name("boost_controller/double/1ms_step");
+SPOOL_BENCHMARK(BM_SupervisedController<float>)->Name("supervised/float/1ms_step");
+SPOOL_BENCHMARK(BM_SupervisedController<double>)->Name("supervised/double/1ms_step");
+SPOOL_BENCHMARK(BM_BaselineController<float>)->Name("baseline/float/1ms_step");
+SPOOL_BENCHMARK(BM_BaselineController<double>)->Name("baseline/double/1ms_step");

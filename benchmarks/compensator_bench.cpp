@@ -61,11 +61,11 @@ void BM_Forward(benchmark::State& state) {
   }
 }
 
-template <class C>
+template <class C, SpeedLoopStructure S = SpeedLoopStructure::feedback>
 void BM_SpeedController(benchmark::State& state) {
   using T = typename C::scalar;
-  auto ctrl = design_speed_controller(PidParameters{2.5, 0.25, 0.0}, PidOptions{seconds(0.01), 0.1, 0.0, 30000.0, false, 1.0},
-                                      make<C>())
+  auto ctrl = design_speed_controller<S>(PidParameters{2.5, 0.25, 0.0}, PidOptions{seconds(0.01), 0.1, 0.0, 30000.0, false, 1.0},
+                                         make<C>())
                   .value();
   const auto r = values<T>(9000, 14000, 1), y = values<T>(9000, 14000, 2);
   const CompensatorInput<T> op{kg_per_s(T(0.1)), kg_per_s(T(0.0068)), Pa(T(1e5)), kelvin(T(298))};
@@ -91,3 +91,12 @@ SPOOL_BENCHMARK(BM_SpeedController<EmpiricalCompensator<float>>)->Name("speed_co
 SPOOL_BENCHMARK(BM_SpeedController<EmpiricalCompensator<double>>)->Name("speed_controller_empirical/double");
 SPOOL_BENCHMARK(BM_SpeedController<PhysicalCompensator<float>>)->Name("speed_controller_physical/float");
 SPOOL_BENCHMARK(BM_SpeedController<PhysicalCompensator<double>>)->Name("speed_controller_physical/double");
+// the boost controller's structure: the reference fed forward through f_turb^-1 (compensators.md)
+SPOOL_BENCHMARK(BM_SpeedController<EmpiricalCompensator<float>, SpeedLoopStructure::reference_feedforward>)
+    ->Name("speed_controller_empirical_feedforward/float");
+SPOOL_BENCHMARK(BM_SpeedController<EmpiricalCompensator<double>, SpeedLoopStructure::reference_feedforward>)
+    ->Name("speed_controller_empirical_feedforward/double");
+SPOOL_BENCHMARK(BM_SpeedController<PhysicalCompensator<float>, SpeedLoopStructure::reference_feedforward>)
+    ->Name("speed_controller_physical_feedforward/float");
+SPOOL_BENCHMARK(BM_SpeedController<PhysicalCompensator<double>, SpeedLoopStructure::reference_feedforward>)
+    ->Name("speed_controller_physical_feedforward/double");

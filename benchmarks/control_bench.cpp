@@ -1,10 +1,12 @@
-// Google Benchmark of the control blocks' step(), float and double. Wall time, for information.
+// Google Benchmark of the control blocks' step() and the CUSUM detector's, float and double. Wall
+// time, for information.
 #include "bench_common.hpp"
 
 #include "spool/control/conditional_integrator.hpp"
 #include "spool/control/lowpass.hpp"
 #include "spool/control/pid.hpp"
 #include "spool/control/state_space.hpp"
+#include "spool/detect/cusum.hpp"
 
 #include <random>
 #include <vector>
@@ -74,8 +76,24 @@ void BM_StateSpace(benchmark::State& state) {
   }
 }
 
+// the end-stop search's test: is the signal at rest? (the instruction counts' case)
+template <class T>
+void BM_Cusum(benchmark::State& state) {
+  auto cusum = spool::design_cusum<T>({.threshold = 40.0, .drift = 0.1, .residual = spool::CusumResidual::below_threshold,
+                                       .signal_threshold = 0.05, .latch = false})
+                   .value();
+  const auto d = signal<T>(-0.2, 0.2);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(cusum.step({d[i++ & 1023]}));
+    benchmark::ClobberMemory();
+  }
+}
+
 }  // namespace
 
+SPOOL_BENCHMARK(BM_Cusum<float>)->Name("cusum_threshold_test/float");
+SPOOL_BENCHMARK(BM_Cusum<double>)->Name("cusum_threshold_test/double");
 SPOOL_BENCHMARK(BM_LowPass<float>)->Name("lowpass/float");
 SPOOL_BENCHMARK(BM_LowPass<double>)->Name("lowpass/double");
 SPOOL_BENCHMARK(BM_Pid<float>)->Name("pid/float");
