@@ -21,6 +21,25 @@ std::vector<T> values(double lo, double hi, unsigned seed) {
   for (auto& x : v) x = static_cast<T>(d(gen));
   return v;
 }
+
+/// Steps a copy of `start` through `inputs` with `step(block, input)`, and restarts it from
+/// `start` at their end (outside the timing), so that every pass sees the sequence from the
+/// state it was made for.
+template <class Block, class Input, class Step>
+void step_through(benchmark::State& state, const Block& start, const std::vector<Input>& inputs, Step step) {
+  Block block = start;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(step(block, inputs[k]));
+    benchmark::ClobberMemory();
+    if (++k == inputs.size()) {
+      state.PauseTiming();
+      block = start;
+      k = 0;
+      state.ResumeTiming();
+    }
+  }
+}
 }  // namespace spool::bench
 
 #define SPOOL_BENCHMARK(...)          \

@@ -39,27 +39,13 @@ void BM_BoostController(benchmark::State& state) {
   }
 }
 
-// a controller stepped through the closed-loop inputs from a fixed start, restarted at their end
-template <class Controller, class T>
-void step_through(benchmark::State& state, const Controller& start, const std::vector<EcuSignals<T>>& inputs) {
-  auto c = start;
-  std::size_t k = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(c.step(inputs[k]));
-    benchmark::ClobberMemory();
-    if (++k == inputs.size()) {
-      state.PauseTiming();
-      c = start;
-      k = 0;
-      state.ResumeTiming();
-    }
-  }
-}
+// a controller's own step, for spool::bench::step_through
+constexpr auto controller_step = [](auto& c, const auto& in) { return c.step(in); };
 
 template <class T>
 void BM_SupervisedController(benchmark::State& state) {
   const auto s = spool::bench::make_supervised<T>();
-  step_through(state, s.controller, spool::bench::closed_loop_inputs<T>(s.controller, s.plant));
+  spool::bench::step_through(state, s.controller, spool::bench::closed_loop_inputs<T>(s.controller, s.plant), controller_step);
 }
 
 template <class T>
@@ -72,7 +58,7 @@ void BM_BaselineController(benchmark::State& state) {
   auto servo = d.controller.servo();
   servo.reset(T(spool::bench::raw_closed), T(spool::bench::raw_open));
   const B start(d.controller.loop(), servo);
-  step_through(state, start, spool::bench::closed_loop_inputs<T>(start));
+  spool::bench::step_through(state, start, spool::bench::closed_loop_inputs<T>(start), controller_step);
 }
 
 }  // namespace

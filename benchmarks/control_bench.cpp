@@ -8,26 +8,17 @@
 #include "spool/control/state_space.hpp"
 #include "spool/detect/cusum.hpp"
 
-#include <random>
 #include <vector>
 
 namespace {
 
 using namespace spool::units;
-
-template <class T>
-std::vector<T> signal(double lo, double hi) {
-  std::mt19937 gen(3);
-  std::uniform_real_distribution<double> d(lo, hi);
-  std::vector<T> v(1024);
-  for (auto& x : v) x = static_cast<T>(d(gen));
-  return v;
-}
+using spool::bench::values;
 
 template <class T>
 void BM_LowPass(benchmark::State& state) {
   auto filter = spool::design_lowpass<T>(Hz(20.0), ms(1.0)).value();
-  const auto u = signal<T>(-1, 1);
+  const auto u = values<T>(-1, 1, 3);
   std::size_t i = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(filter.step({ratio(u[i++ & 1023])}));
@@ -40,7 +31,7 @@ void BM_Pid(benchmark::State& state) {
   auto pid = spool::design_pid<T, si::angular_velocity>(
                  {1.2, 0.4, 0.05}, {.sample_time = ms(10.0), .output_min = 0.0, .output_max = 25000.0})
                  .value();
-  const auto w = signal<T>(10000, 20000);
+  const auto w = values<T>(10000, 20000, 3);
   std::size_t i = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(pid.step({rad_per_s(T(15000)), rad_per_s(w[i++ & 1023])}));
@@ -53,8 +44,8 @@ void BM_ConditionalIntegrator(benchmark::State& state) {
   auto ci = spool::design_conditional_integrator<T>({.sample_time = ms(10.0), .integral_gain = 0.05,
                                                      .output_min = -2000.0, .output_max = 2000.0})
                 .value();
-  const auto p = signal<T>(140e3, 160e3);
-  const auto u = signal<T>(0, 1);
+  const auto p = values<T>(140e3, 160e3, 3);
+  const auto u = values<T>(0, 1, 3);
   std::size_t i = 0;
   for (auto _ : state) {
     const std::size_t k = i++ & 1023;
@@ -68,7 +59,7 @@ void BM_StateSpace(benchmark::State& state) {
   Eigen::Matrix<T, N, N> F = Eigen::Matrix<T, N, N>::Identity() * T(0.9);
   spool::StateSpaceBlock<T, N, M, P> b(F, Eigen::Matrix<T, N, M>::Ones(), Eigen::Matrix<T, P, N>::Ones(),
                                        Eigen::Matrix<T, P, M>::Zero());
-  const auto u = signal<T>(-1, 1);
+  const auto u = values<T>(-1, 1, 3);
   std::size_t i = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(b.step({Eigen::Matrix<T, M, 1>::Constant(u[i++ & 1023])}));
@@ -82,7 +73,7 @@ void BM_Cusum(benchmark::State& state) {
   auto cusum = spool::design_cusum<T>({.threshold = 40.0, .drift = 0.1, .residual = spool::CusumResidual::below_threshold,
                                        .signal_threshold = 0.05, .latch = false})
                    .value();
-  const auto d = signal<T>(-0.2, 0.2);
+  const auto d = values<T>(-0.2, 0.2, 3);
   std::size_t i = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(cusum.step({d[i++ & 1023]}));

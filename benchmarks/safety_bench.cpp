@@ -1,6 +1,7 @@
 // Google Benchmark of the supervisor's monitors and protections alone (spool/safety/), float and
 // double: each as the supervised controller of supervised_setup.hpp designed it, stepped through
-// the signals of the instruction counts' closed-loop inputs as the supervisor passes them on.
+// the signals of the instruction counts' closed-loop inputs as the supervisor passes them on,
+// and restarted from its designed state at their end.
 // Wall time, for information; the supervised step with all of them is in cascade_bench.cpp.
 #include "bench_common.hpp"
 
@@ -27,55 +28,46 @@ const Monitors<T>& monitors() {
   return m;
 }
 
-template <class T, class Step>
-void step_through(benchmark::State& state, Step step) {
-  const auto& in = monitors<T>().inputs;
-  std::size_t k = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(step(in[k]));
-    benchmark::ClobberMemory();
-    if (++k == in.size()) k = 0;
-  }
+// one part stepped through the inputs' signals, from its designed state
+template <class T, class Part, class Step>
+void step_part(benchmark::State& state, const Part& designed, Step step) {
+  bench::step_through(state, designed, monitors<T>().inputs, step);
 }
 
 template <class T>
 void BM_TurboSpeedMonitor(benchmark::State& state) {
-  auto m = monitors<T>().designed.turbo_speed;
-  step_through<T>(state, [&m](const EcuSignals<T>& s) { return m.step({s.turbo_speed, s.boost_pressure}); });
+  step_part<T>(state, monitors<T>().designed.turbo_speed,
+               [](auto& m, const EcuSignals<T>& s) { return m.step({s.turbo_speed, s.boost_pressure}); });
 }
 template <class T>
 void BM_BoostPressureMonitor(benchmark::State& state) {
-  auto m = monitors<T>().designed.boost_pressure;
-  step_through<T>(state, [&m](const EcuSignals<T>& s) { return m.step({s.boost_pressure}); });
+  step_part<T>(state, monitors<T>().designed.boost_pressure,
+               [](auto& m, const EcuSignals<T>& s) { return m.step({s.boost_pressure}); });
 }
 template <class T>
 void BM_PlausibilityMonitor(benchmark::State& state) {
-  auto m = monitors<T>().designed.plausibility;
-  step_through<T>(state, [&m](const EcuSignals<T>& s) {
+  step_part<T>(state, monitors<T>().designed.plausibility, [](auto& m, const EcuSignals<T>& s) {
     return m.step({s.turbo_speed, s.boost_pressure, s.air_flow, s.ambient_pressure, s.ambient_temperature});
   });
 }
 template <class T>
 void BM_ActuatorMonitor(benchmark::State& state) {
-  auto m = monitors<T>().designed.actuator;
-  step_through<T>(state, [&m](const EcuSignals<T>& s) {
+  step_part<T>(state, monitors<T>().designed.actuator, [](auto& m, const EcuSignals<T>& s) {
     return m.step({s.wastegate_raw_position, T(bench::raw_closed), T(bench::raw_open), units::Ratio<T>::from_value(T(0.5)), T(0.5)});
   });
 }
 template <class T>
 void BM_OverspeedProtection(benchmark::State& state) {
-  auto m = monitors<T>().designed.overspeed;
-  step_through<T>(state, [&m](const EcuSignals<T>& s) { return m.step({s.turbo_speed}); });
+  step_part<T>(state, monitors<T>().designed.overspeed, [](auto& m, const EcuSignals<T>& s) { return m.step({s.turbo_speed}); });
 }
 template <class T>
 void BM_OverboostProtection(benchmark::State& state) {
-  auto m = monitors<T>().designed.overboost;
-  step_through<T>(state, [&m](const EcuSignals<T>& s) { return m.step({s.boost_pressure, s.boost_pressure_request}); });
+  step_part<T>(state, monitors<T>().designed.overboost,
+               [](auto& m, const EcuSignals<T>& s) { return m.step({s.boost_pressure, s.boost_pressure_request}); });
 }
 template <class T>
 void BM_SurgeLimiter(benchmark::State& state) {
-  auto m = monitors<T>().designed.surge;
-  step_through<T>(state, [&m](const EcuSignals<T>& s) {
+  step_part<T>(state, monitors<T>().designed.surge, [](auto& m, const EcuSignals<T>& s) {
     return m.step({s.boost_pressure_request, s.air_flow, s.ambient_pressure, s.ambient_temperature});
   });
 }
