@@ -9,6 +9,7 @@ add_executable(spool_tests
   reference/linear_core_reference.cpp
   units_test.cpp
   limits_test.cpp
+  round_to_long_test.cpp
   block_test.cpp
   expected_test.cpp
   allocation_guard_test.cpp

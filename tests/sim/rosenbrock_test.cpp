@@ -7,7 +7,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 
 using spool::sim::Ros2;
@@ -75,4 +77,35 @@ TEST_CASE("a ROS2 step allocates nothing", "[sim][rosenbrock][allocation]") {
     counted = guard.allocations();
   }
   CHECK(counted == 0);
+}
+
+TEST_CASE("ROS2's step_from with f at the start given is the step to the bit, with one evaluation fewer", "[sim][rosenbrock]") {
+  // a nonlinear system whose input moves over the step (f_start and f_end differ, f_t is not 0),
+  // with Jacobian refreshes every third step
+  using V3 = Eigen::Matrix<double, 3, 1>;
+  int calls = 0;
+  const auto field = [&calls](const V3& s, double u) -> V3 {
+    ++calls;
+    return V3(-s[0] * s[1] + u, s[0] - 2e3 * s[1], std::sin(s[2]) - s[0] * s[0]);
+  };
+  Ros2<3> a(V3::Ones(), 3), b(V3::Ones(), 3);
+  V3 xa(1.0, 0.5, -0.25), xb = xa;
+  int calls_a = 0, calls_b = 0;
+  for (int k = 0; k < 10; ++k) {
+    const double u0 = 0.1 * k, u1 = 0.1 * (k + 1);
+    const auto f_start = [&](const V3& s) { return field(s, u0); };
+    const auto f_end = [&](const V3& s) { return field(s, u1); };
+    const V3 f_t(0.1 / 1e-3, 0.0, 0.0);
+    calls = 0;
+    a.step(xa, 1e-3, f_start, f_end, f_t);
+    calls_a += calls;
+    const V3 f0 = f_start(xb);
+    calls = 0;
+    b.step_from(xb, 1e-3, f0, f_start, f_end, f_t);
+    calls_b += calls;
+    for (int i = 0; i < 3; ++i) CHECK(std::bit_cast<std::uint64_t>(xa[i]) == std::bit_cast<std::uint64_t>(xb[i]));
+  }
+  // step: f at the start and at the end per step, 3 more per refresh (4 refreshes in 10 steps)
+  CHECK(calls_a == 10 * 2 + 4 * 3);
+  CHECK(calls_b == 10 * 1 + 4 * 3);
 }

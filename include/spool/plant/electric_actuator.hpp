@@ -28,6 +28,7 @@
 #include <random>
 #include <tuple>
 
+#include "spool/detail/round_to_long.hpp"
 #include "spool/plant/exhaust_pulsation.hpp"
 
 namespace spool::plant {
@@ -96,7 +97,8 @@ class ElectricActuator {
     // the free substep if the valve cannot reach a stop within two intervals, the fine one if it can
     const double reach = 2.0 * dt * (std::abs(v_) + 1.0);
     const bool free = p_.free_substep > p_.substep && x_ - lo_ > reach && hi_ - x_ > reach;
-    const int n = std::max(1, static_cast<int>(std::lround(dt / (free ? p_.free_substep : p_.substep))));
+    const double steps = dt / (free ? p_.free_substep : p_.substep);
+    const int n = std::max(1, static_cast<int>(spool::detail::round_to_long(steps)));
     const double h = dt / n;
     const Rotation& r = rotation(h, free ? 1 : 0);
     for (int i = 0; i < n; ++i) {

@@ -50,8 +50,12 @@ class Ros2 {
   /// non-autonomous Rosenbrock methods: (I - g h J) k1 = f + g h f_t, (I - g h J) k2 = ... - g h f_t.
   template <class F0, class F1>
   void step(Vector& x, double h, const F0& f_start, const F1& f_end, const Vector& f_t) noexcept {
+    step_from(x, h, f_start(x), f_start, f_end, f_t);
+  }
+  /// ... with f0 = f_start(x) already evaluated by the caller (who needed it for its own terms).
+  template <class F0, class F1>
+  void step_from(Vector& x, double h, const Vector& f0, const F0& f_start, const F1& f_end, const Vector& f_t) noexcept {
     const auto& f = f_start;
-    const Vector f0 = f(x);
     if (countdown_ <= 0 || h != h_) {
       if (countdown_ <= 0) jacobian(x, f0, f);
       h_ = h;

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "spool/detail/round_to_long.hpp"
 #include "spool/plant/engine/mean_value_engine.hpp"
 #include "spool/plant/engine/steady_state.hpp"
 #include "spool/sim/rosenbrock.hpp"
@@ -40,7 +41,7 @@ class BasicEngineSimulator {
     u_ = u;
     prepared_ = engine_.prepare(u);
     const auto f = [this](const EngineState& s) { return engine_.derivative(s, prepared_); };
-    const long n = std::max(1L, std::lround(duration / h_));
+    const long n = std::max(1L, spool::detail::round_to_long(duration / h_));
     for (long k = 0; k < n; ++k) ros_.step(x_, h_, f);
     t_ += static_cast<double>(n) * h_;
   }
@@ -54,16 +55,17 @@ class BasicEngineSimulator {
     prepared_ = engine_.prepare(to);
     const PreparedEngineInput start = engine_.with_wastegate(prepared_, wastegate_from);
     // f_t = df/du du/dt for the valve's motion, with df/du by a difference quotient taken
-    // whenever the Jacobian is refreshed
+    // whenever the Jacobian is refreshed; f at the start serves the quotient and the first stage
+    const EngineState f0 = engine_.derivative(x_, start);
     if (ros_.refresh_due()) {
       PreparedEngineInput moved = start;
       const double du = 1e-4 * engine_.parameters().wastegate_area;
       moved.wastegate_area += du;
-      df_dwastegate_ = (engine_.derivative(x_, moved) - engine_.derivative(x_, start)) / du;
+      df_dwastegate_ = (engine_.derivative(x_, moved) - f0) / du;
     }
     const EngineState f_t = df_dwastegate_ * ((prepared_.wastegate_area - start.wastegate_area) / h_);
-    ros_.step(
-        x_, h_, [&](const EngineState& s) { return engine_.derivative(s, start); },
+    ros_.step_from(
+        x_, h_, f0, [&](const EngineState& s) { return engine_.derivative(s, start); },
         [this](const EngineState& s) { return engine_.derivative(s, prepared_); }, f_t);
     t_ += h_;
   }

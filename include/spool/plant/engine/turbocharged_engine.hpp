@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <numbers>
 
+#include "spool/detail/round_to_long.hpp"
 #include "spool/plant/electric_actuator.hpp"
 #include "spool/plant/engine/engine_simulator.hpp"
 #include "spool/plant/sensor.hpp"
@@ -169,7 +170,7 @@ class BasicTurbochargedEngine {
   /// Advances by dt (a whole number of engine steps, at least one) with `u` held.
   void advance(const PlantInput& u, double dt) noexcept {
     const double h = o_.engine_step;
-    const long n = std::max(1L, std::lround(dt / h));
+    const long n = std::max(1L, spool::detail::round_to_long(dt / h));
     const double rpm = (std::isfinite(u.engine_speed) ? u.engine_speed : 0.0) * 30.0 / std::numbers::pi;
     for (long k = 0; k < n; ++k) {
       // the drop across the valve, extrapolated linearly over the step from the last two
