@@ -3,15 +3,15 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <cstdint>
 #include <limits>
 #include <random>
 #include <vector>
 
 // The reference is std::lround itself: the helper must give its result for every input, the
 // halves (away from zero), the largest double below one half, the ends of the fast path and the
-// values beyond it included.
-TEST_CASE("round_to_long gives std::lround's result for every double", "[limits]") {
+// values beyond it included. Run on a host whose long has 64 bits; the bounds of the fast path
+// are those of a 32-bit long, so that the conversion is defined there as well.
+TEST_CASE("round_to_long gives std::lround's result for every double", "[detail]") {
   const double below_half = std::nextafter(0.5, 0.0);  // 0.49999999999999994: floor(x + 0.5) gets it wrong
   const double two31 = 2147483648.0;
   std::vector<double> values = {0.0,         -0.0,        0.5,         -0.5,        1.5,
@@ -35,7 +35,7 @@ TEST_CASE("round_to_long gives std::lround's result for every double", "[limits]
   }
 }
 
-TEST_CASE("round_to_long leaves NaN and infinities to std::lround", "[limits]") {
+TEST_CASE("round_to_long leaves NaN and infinities to std::lround", "[detail]") {
   for (const double v : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
                          -std::numeric_limits<double>::infinity()}) {
     CHECK(spool::detail::round_to_long(v) == std::lround(v));

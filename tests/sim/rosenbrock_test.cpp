@@ -79,7 +79,32 @@ TEST_CASE("a ROS2 step allocates nothing", "[sim][rosenbrock][allocation]") {
   CHECK(counted == 0);
 }
 
-TEST_CASE("ROS2's step_from with f at the start given is the step to the bit, with one evaluation fewer", "[sim][rosenbrock]") {
+TEST_CASE("ROS2's step_from with f at the start given is one step of the scheme written out", "[sim][rosenbrock]") {
+  // x' = A x + b t_input: the forward-difference Jacobian of a linear field is A to rounding, so
+  // one step is the header's formulas with W = I - g h A, k1 = W^-1 (f0 + g h f_t),
+  // k2 = W^-1 (f(x + h k1) - 2 k1 - g h f_t), x+ = x + 3/2 h k1 + 1/2 h k2
+  using V2 = Eigen::Vector2d;
+  Eigen::Matrix2d A;
+  A << -2.0, 1.0, 0.5, -3e3;
+  const V2 b(1.0, -2.0);
+  const double h = 1e-3, u0 = 0.25, u1 = 0.5, g = Ros2<2>::gamma;
+  const auto f_start = [&](const V2& s) -> V2 { return A * s + b * u0; };
+  const auto f_end = [&](const V2& s) -> V2 { return A * s + b * u1; };
+  const V2 f_t = b * ((u1 - u0) / h), x0(1.0, -0.5);
+  const Eigen::Matrix2d W_inv = (Eigen::Matrix2d::Identity() - g * h * A).inverse();
+  const V2 k1 = W_inv * (f_start(x0) + g * h * f_t);
+  const V2 k2 = W_inv * (f_end(x0 + h * k1) - 2.0 * k1 - g * h * f_t);
+  const V2 expected = x0 + 1.5 * h * k1 + 0.5 * h * k2;
+  Ros2<2> ros(V2::Ones());
+  V2 x = x0;
+  ros.step_from(x, h, f_start(x0), f_start, f_end, f_t);
+  CHECK(x[0] == Approx(expected[0]).epsilon(1e-12));
+  CHECK(x[1] == Approx(expected[1]).epsilon(1e-12));
+  CHECK((x - x0).norm() > 1e-4);  // the step moved the state: the check is not of x0 against itself
+}
+
+TEST_CASE("ROS2's step_from with f at the start given is the step to the bit, with one evaluation fewer",
+          "[sim][rosenbrock]") {
   // a nonlinear system whose input moves over the step (f_start and f_end differ, f_t is not 0),
   // with Jacobian refreshes every third step
   using V3 = Eigen::Matrix<double, 3, 1>;

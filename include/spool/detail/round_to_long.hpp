@@ -9,7 +9,8 @@
 namespace spool::detail {
 
 [[nodiscard]] inline long round_to_long(double q) noexcept {
-  // within +-2^31 every long holds the value, whatever its width
+  // strictly inside (-2^31, 2^31) the truncation lies in [-(2^31 - 1), 2^31 - 1], which every
+  // long (at least 32 bits) holds
   if (q > -2147483648.0 && q < 2147483648.0) {
     const auto n = static_cast<long>(q);  // truncation: exact when q is whole
     if (static_cast<double>(n) == q) return n;

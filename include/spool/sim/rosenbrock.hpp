@@ -54,7 +54,8 @@ class Ros2 {
   }
   /// ... with f0 = f_start(x) already evaluated by the caller (who needed it for its own terms).
   template <class F0, class F1>
-  void step_from(Vector& x, double h, const Vector& f0, const F0& f_start, const F1& f_end, const Vector& f_t) noexcept {
+  void step_from(Vector& x, double h, const Vector& f0, const F0& f_start, const F1& f_end,
+                 const Vector& f_t) noexcept {
     const auto& f = f_start;
     if (countdown_ <= 0 || h != h_) {
       if (countdown_ <= 0) jacobian(x, f0, f);
