@@ -23,6 +23,7 @@
 // boost_sweep.csv (and prints them). The tuning and throttle options apply to the sweep; the
 // step and controller options (--rpm ... --boost, --all, --json) do not.
 // --all's rows "measured m_a" and "Fig. 4.20 loop" are always the physical set point with the IMC F_boost.
+// A run that steps before the throttle's loop holds its air mass (air_mass_held()) gets a warning on stderr.
 #include <spool/sim/boost_design.hpp>
 #include <spool/sim/boost_step.hpp>
 
@@ -69,6 +70,21 @@ void print_table(const std::vector<Row>& rows, double limit) {
                 100 * m.overshoot, m.settling_time - m.rise_time_90, m.steady_state_error / 1e3, 100 * m.oscillation, m.wastegate_travel,
                 m.turbo_speed_peak / 1e3);
   }
+}
+
+/// On stderr, the first run that stepped before the throttle's loop held its air mass.
+void warn_unheld_air_mass(const std::vector<Row>& rows, const BoostStepOptions& o) {
+  for (const auto& r : rows)
+    if (!air_mass_held(r.result, o)) {
+      std::fprintf(stderr,
+                   "boost_step: warning: %.0f rpm, %.0f -> %.0f kPa, %s: the throttle's loop holds %.2f g/rev at the "
+                   "step, not the requested %.2f; the figures measure the throttle's loop as much as the boost "
+                   "controller (a longer settling phase, BoostStepOptions::settle, or a faster throttle loop would "
+                   "hold it)\n",
+                   o.engine_speed_rpm, o.boost_before / 1e3, o.boost_after / 1e3, r.name.c_str(),
+                   r.result.air_per_rev_at_step * 1e3, o.air_per_rev * 1e3);
+      return;
+    }
 }
 
 void print_json(const BoostStepOptions& o, double limit, const std::vector<Row>& rows) {
@@ -237,6 +253,7 @@ int run_sweep(const plant::MeanValueEngine& engine, const BoostStepOptions& base
       return 1;
     }
     const double limit_t90 = x->limit.metrics.rise_time_90;
+    warn_unheld_air_mass(x->rows, o);
     for (const auto& r : x->rows) {
       const auto& m = r.result.metrics;
       char line[512];
@@ -321,6 +338,7 @@ int main(int argc, char** argv) {
                 o.boost_before / 1e3, o.boost_after / 1e3, o.engine_speed_rpm, o.air_per_rev * 1e3, t_limit);
     print_table(rows, t_limit);
   }
+  warn_unheld_air_mass(rows, o);
 
   const std::string stem = out + "/boost_step";
   if (!rows.front().result.trace.write_csv(stem + ".csv") || !rows.back().result.trace.write_csv(stem + "_baseline.csv") ||

@@ -146,3 +146,47 @@ TEST_CASE("the physical limit names a first request no held position gives, and 
   CHECK(r.error().code == Errc::invalid_argument);
   CHECK_THAT(r.error().message, Catch::Contains("throttle period"));
 }
+
+namespace {
+// A controller that leaves the wastegate where it is (its motor idle, the valve at the open stop
+// where the experiment starts it) and whose servo counts as running from the start: the
+// experiment's own parts, its throttle loop among them, run as with a boost controller.
+struct IdleWastegate {
+  using scalar = double;
+  struct Output {
+    double duty = 0.5;
+    units::Ratio<double> wastegate_request = units::Ratio<double>::from_value(1.0);
+    ServoMode servo_mode = ServoMode::running;
+  };
+  struct Servo {
+    [[nodiscard]] ServoMode mode() const noexcept { return ServoMode::running; }
+  };
+  [[nodiscard]] Output step(const EcuSignals<double>&) const noexcept { return {}; }
+  [[nodiscard]] Servo servo() const noexcept { return {}; }
+};
+}  // namespace
+
+TEST_CASE("the boost step says whether the throttle's loop held the air mass when the request stepped",
+          "[sim][boost_step]") {
+  const plant::MeanValueEngine engine;
+  sim::BoostStepOptions o;
+  o.engine_speed_rpm = 3000;
+  o.air_per_rev = 0.8e-3;  // below what the engine draws unboosted: the loop's throttle can hold it
+  o.boost_before = 110e3;
+  o.boost_after = 130e3;
+  o.after = 1.5;
+  auto held = sim::run_boost_step(engine, IdleWastegate{}, o);
+  REQUIRE(held);
+  CHECK(held->air_per_rev_at_step == Approx(o.air_per_rev).epsilon(0.02));
+  CHECK(sim::air_mass_held(*held, o));
+  // 1.6 g/rev at 2000 rpm with the wastegate open is beyond the engine: the throttle opens in vain
+  o.engine_speed_rpm = 2000;
+  o.air_per_rev = 1.6e-3;
+  auto unheld = sim::run_boost_step(engine, IdleWastegate{}, o);
+  REQUIRE(unheld);
+  CHECK(unheld->air_per_rev_at_step < 0.9 * o.air_per_rev);
+  CHECK_FALSE(sim::air_mass_held(*unheld, o));
+  CHECK_FALSE(sim::air_mass_held(sim::BoostStepResult{}, o));  // no step recorded: NaN is not held
+  o.air_per_rev = 0;  // wide open there is nothing to hold
+  CHECK(sim::air_mass_held(*unheld, o));
+}

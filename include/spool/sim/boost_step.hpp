@@ -64,7 +64,20 @@ struct BoostStepResult {
   Trace trace;  ///< t, boost, boost_request, turbo_speed, turbo_speed_reference, wastegate, wastegate_request, throttle, duty, air_per_rev
   BoostStepMetrics metrics;
   double step_time = 0;  ///< s, on the trace's clock
+  /// kg of air per engine revolution at the step instant (the engine's, not its sensor's): where
+  /// the throttle holds a load, what its loop holds when the request steps
+  double air_per_rev_at_step = NAN;
 };
+
+/// Whether the throttle's loop held the requested air mass at the step instant, within
+/// `tolerance` of it (always true wide open). The settling phase may be too short for the loop:
+/// a run that steps before the air mass is held measures the throttle's loop as much as the
+/// boost controller.
+[[nodiscard]] inline bool air_mass_held(const BoostStepResult& r, const BoostStepOptions& o,
+                                        double tolerance = 0.05) noexcept {
+  if (!(o.air_per_rev > 0)) return true;
+  return std::abs(r.air_per_rev_at_step - o.air_per_rev) <= tolerance * o.air_per_rev;  // false for NaN
+}
 
 namespace detail {
 
@@ -239,8 +252,12 @@ template <class Controller>
     const plant::PlantInput u = throttle.input(p.measurements(), static_cast<double>(y.duty), y.servo_mode == ServoMode::searching);
     p.advance(u, 1e-3);
     detail::record(res.trace, p, request, detail::turbo_speed_reference_of(y), static_cast<double>(y.wastegate_request.value()), u);
-    if (k + 1 == n_settle && controller.servo().mode() != ServoMode::running)
-      return make_error(Errc::not_converged, fn + "the servo has not finished its start-up search when the request steps");
+    if (k + 1 == n_settle) {
+      if (controller.servo().mode() != ServoMode::running)
+        return make_error(Errc::not_converged,
+                          fn + "the servo has not finished its start-up search when the request steps");
+      res.air_per_rev_at_step = p.signals().air_per_rev;
+    }
   }
   res.metrics = boost_step_metrics(res.trace, res.step_time, o.boost_before, o.boost_after);
   return res;
