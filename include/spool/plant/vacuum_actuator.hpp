@@ -28,6 +28,7 @@
 #include <numbers>
 #include <random>
 
+#include "spool/detail/round_to_long.hpp"
 #include "spool/plant/exhaust_pulsation.hpp"
 
 namespace spool::plant {
@@ -65,7 +66,7 @@ class VacuumActuator {
 
   void step(double duty, double dt) {
     const double d = std::isfinite(duty) ? std::clamp(duty, 0.0, 1.0) : 0.0;
-    const int n = std::max(1, static_cast<int>(std::lround(dt / p_.substep)));
+    const int n = std::max(1, static_cast<int>(spool::detail::round_to_long(dt / p_.substep)));
     const double h = dt / n;
     for (int i = 0; i < n; ++i) {
       rk4(d, h);
