@@ -31,6 +31,7 @@ EcuSignals<T> boost_signals(double request, double boost, double speed, double r
   EcuSignals<T> s{};
   s.boost_pressure_request = Pressure<T>::from_value(static_cast<T>(request));
   s.air_flow_request = MassFlow<T>::from_value(T(0.08));
+  s.air_flow_achievable = MassFlow<T>::from_value(T(0.08));
   s.boost_pressure = Pressure<T>::from_value(static_cast<T>(boost));
   s.turbo_speed = AngularVelocity<T>::from_value(static_cast<T>(speed));
   s.air_flow = MassFlow<T>::from_value(T(0.08));
@@ -87,13 +88,13 @@ std::vector<EcuSignals<T>> nonfinite_inputs() {
       case 0: s.boost_pressure_request = Pressure<T>::from_value(b); break;
       case 1: s.boost_pressure = Pressure<T>::from_value(b); break;
       case 2: s.turbo_speed = AngularVelocity<T>::from_value(b); break;
-      case 3: s.air_flow = s.air_flow_request = MassFlow<T>::from_value(b); break;  // the measured flow and its request
+      case 3: s.air_flow = s.air_flow_request = s.air_flow_achievable = MassFlow<T>::from_value(b); break;  // the flow and its requests
       case 4: s.wastegate_raw_position = b; break;
       case 5: s.ambient_pressure = Pressure<T>::from_value(b); break;
       default: {
         const auto d = static_cast<double>(b);
         s = boost_signals<T>(d, d, d, d);
-        s.air_flow = s.fuel_flow = s.air_flow_request = MassFlow<T>::from_value(b);
+        s.air_flow = s.fuel_flow = s.air_flow_request = s.air_flow_achievable = MassFlow<T>::from_value(b);
         s.ambient_pressure = Pressure<T>::from_value(b);
         s.ambient_temperature = Temperature<T>::from_value(b);
       }

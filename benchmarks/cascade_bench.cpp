@@ -24,6 +24,7 @@ void BM_BoostController(benchmark::State& state) {
   EcuSignals<T> s{};
   s.boost_pressure_request = Pressure<T>::from_value(T(200e3));
   s.air_flow_request = MassFlow<T>::from_value(T(0.08));
+  s.air_flow_achievable = MassFlow<T>::from_value(T(0.08));
   s.air_flow = MassFlow<T>::from_value(T(0.08));
   s.fuel_flow = MassFlow<T>::from_value(T(0.0054));
   s.ambient_pressure = Pressure<T>::from_value(T(101.3e3));

@@ -54,7 +54,16 @@ if(SPOOL_BUILD_TESTS)
   set_tests_properties(example.boost_step PROPERTIES PASS_REGULAR_EXPRESSION "\"physical_limit_t90_s\"" LABELS example)
   # the sweep (seven steps, four controllers each): not in the sanitizer preset, where it takes minutes
   add_test(NAME example.boost_sweep COMMAND boost_step --sweep --out ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(example.boost_sweep PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*boost_sweep.csv" LABELS "example;sweep")
+  set_tests_properties(example.boost_sweep PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*boost_sweep.csv" LABELS "example;sweep"
+                       FIXTURES_SETUP boost_sweep_csv)
+  # the sweep's table of docs/cascade/boost_controller.md, printed from the CSV it wrote
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME example.boost_sweep_table
+             COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/sweep_table.py ${CMAKE_CURRENT_BINARY_DIR}/boost_sweep.csv)
+    set_tests_properties(example.boost_sweep_table PROPERTIES FIXTURES_REQUIRED boost_sweep_csv LABELS "example;sweep"
+                         PASS_REGULAR_EXPRESSION "\\| 3000 \\| 1\\.59 g/rev \\| 170 -> 210 \\| [0-9.]+ \\| physical \\+ IMC \\|")
+  endif()
   # the physical set point fitted to the engine's steady states instead of the compressor map; in
   # the sweep label, which the sanitizer preset leaves out: example.boost_step runs the same code
   # there but for the fit's data

@@ -10,8 +10,9 @@
 //              [--throttle-kp KP] [--throttle-ti S] [--setpoint-data map|engine]
 //
 // --load in g per revolution (0: wide-open throttle), --from/--to in kPa. --all runs every set
-// point with each F_boost, then the default cascade with f_turb at the measured air flow and the
-// thesis' feedback speed loop (Fig. 4.20, f_turb at the measured air flow). The tuning options override BoostTuning's (design_boost_controller.hpp) and
+// point with each F_boost, then the default cascade with f_turb at the air flow at the requested
+// boost and at the measured air flow, and the thesis' feedback speed loop (Fig. 4.20, f_turb at
+// the measured air flow). The tuning options override BoostTuning's (design_boost_controller.hpp) and
 // BaselineTuning's defaults. --setpoint-data chooses what the physical set point (4.13) is fitted
 // to (PhysicalSetpointData, sim/boost_design.hpp): the compressor map (the default) or the engine's
 // steady states. Prints a table (or, with --json, one JSON object), writes
@@ -22,7 +23,8 @@
 // three set points (IMC F_boost) and the baseline, and writes one row per step and controller to
 // boost_sweep.csv (and prints them). The tuning and throttle options apply to the sweep; the
 // step and controller options (--rpm ... --boost, --all, --json) do not.
-// --all's rows "measured m_a" and "Fig. 4.20 loop" are always the physical set point with the IMC F_boost.
+// --all's rows "requested m_c,SP", "measured m_a" and "Fig. 4.20 loop" are always the physical set point with the
+// IMC F_boost.
 // A run that steps before the throttle's loop holds its air mass (air_mass_held()) gets a warning on stderr.
 #include <spool/sim/boost_design.hpp>
 #include <spool/sim/boost_step.hpp>
@@ -47,6 +49,10 @@ using Integrator = ConditionalIntegrator<double>;
 using Imc = Pid<double, units::si::pressure, units::si::angular_velocity>;
 template <class F1, class FBoost>
 using ThesisCascade = BoostController<F1, FBoost, EmpiricalCompensator<double>>;
+/// the default cascade with f_turb at the air flow at the requested boost, as f1
+using RequestedFlowCascade = BoostController<PhysicalSetpoint<double>, Imc, EmpiricalCompensator<double>, WastegateServo<double>, 10,
+                                             EcuSignals<double>, SpeedLoopStructure::reference_feedforward,
+                                             CompensatorAirFlow::requested>;
 /// the default cascade with f_turb at the measured air flow, as in the thesis
 using MeasuredFlowCascade = BoostController<PhysicalSetpoint<double>, Imc, EmpiricalCompensator<double>, WastegateServo<double>, 10,
                                             EcuSignals<double>, SpeedLoopStructure::reference_feedforward,
@@ -197,7 +203,8 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
   };
   for (const auto& [sp, fb] : cascades)
     if (!run_named(sp, fb)) return std::nullopt;
-  if (feedback_row && (!run_cascade("physical + imc, measured m_a", std::type_identity<MeasuredFlowCascade>{}) ||
+  if (feedback_row && (!run_cascade("physical + imc, requested m_c,SP", std::type_identity<RequestedFlowCascade>{}) ||
+                       !run_cascade("physical + imc, measured m_a", std::type_identity<MeasuredFlowCascade>{}) ||
                        !run_cascade("physical + imc, Fig. 4.20 loop", std::type_identity<FeedbackCascade>{})))
     return std::nullopt;
 

@@ -98,6 +98,8 @@ spool_compile_fail_test(cascade_scalar_mismatch failtest/cascade_scalar_mismatch
   "use different scalar types")
 spool_compile_fail_test(boost_controller_missing_signal failtest/boost_controller_missing_signal.cpp
   "have no `turbo_speed`")
+spool_compile_fail_test(boost_controller_missing_achievable failtest/boost_controller_missing_achievable.cpp
+  "have no `air_flow_achievable`")
 spool_compile_fail_test(boost_controller_signal_unit failtest/boost_controller_signal_unit.cpp
   "The signal `boost_pressure` must be a units::Pressure")
 spool_compile_fail_test(engine_turbine_model failtest/engine_turbine_model.cpp

@@ -337,11 +337,11 @@ static void slow_loops(const spool_c_parameters* p, spool_c_state* s, const spoo
   const float e = ref - in->turbo_speed;
   const bool hold = (s->last_saturation == SPOOL_C_SAT_CLOSED && e > 0.0f) || (s->last_saturation == SPOOL_C_SAT_OPEN && e < 0.0f);
   const float v = pid_step(p, s, ref, in->turbo_speed, !hold);
-  /* f_turb^-1, at the requested air flow (the default CompensatorAirFlow::requested) */
+  /* f_turb^-1, at the achievable air flow (the default CompensatorAirFlow::achievable) */
   float a, c;
-  laws(p, in->air_flow_request, &a, &c);
+  laws(p, in->air_flow_achievable, &a, &c);
   const float w_open = a * p->exp_minus_b + c, w_closed = a + c;
-  if (!(v > w_open) || !isfinite(in->air_flow_request)) {
+  if (!(v > w_open) || !isfinite(in->air_flow_achievable)) {
     s->position = 1.0f;
     s->virtual_speed = w_open;
     s->saturation = SPOOL_C_SAT_OPEN;
@@ -361,7 +361,7 @@ spool_c_output spool_c_step(spool_c_controller* c, const spool_c_signals* in) {
   const spool_c_parameters* p = &c->p;
   spool_c_state* s = &c->s;
   if (s->mode != SPOOL_C_RUNNING) {  /* the loops held at the open wastegate, bumplessly */
-    pid_reset(p, s, f_turb(p, 1.0f, in->air_flow_request));
+    pid_reset(p, s, f_turb(p, 1.0f, in->air_flow_achievable));
     s->reference_primed = false;
     s->last_saturation = SPOOL_C_SAT_NONE;
     s->ci_i = clampf(0.0f, p->ci_min, p->ci_max);

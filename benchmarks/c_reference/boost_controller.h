@@ -108,8 +108,8 @@ typedef struct {
 
 /* the ECU's signals, SI units; the position reading in sensor units */
 typedef struct {
-  float boost_pressure_request, air_flow_request, boost_pressure, turbo_speed, air_flow, fuel_flow, ambient_pressure,
-      ambient_temperature, wastegate_raw_position;
+  float boost_pressure_request, air_flow_request, air_flow_achievable, boost_pressure, turbo_speed, air_flow, fuel_flow,
+      ambient_pressure, ambient_temperature, wastegate_raw_position;
 } spool_c_signals;
 
 typedef struct {

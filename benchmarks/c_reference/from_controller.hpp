@@ -102,9 +102,10 @@ inline spool_c_parameters c_reference_parameters(const BenchBoostController<floa
 }
 
 inline spool_c_signals c_reference_signals(const EcuSignals<float>& s) {
-  return {s.boost_pressure_request.value(), s.air_flow_request.value(), s.boost_pressure.value(),
-          s.turbo_speed.value(),            s.air_flow.value(),         s.fuel_flow.value(),
-          s.ambient_pressure.value(),       s.ambient_temperature.value(), s.wastegate_raw_position};
+  return {s.boost_pressure_request.value(), s.air_flow_request.value(),    s.air_flow_achievable.value(),
+          s.boost_pressure.value(),         s.turbo_speed.value(),         s.air_flow.value(),
+          s.fuel_flow.value(),              s.ambient_pressure.value(),    s.ambient_temperature.value(),
+          s.wastegate_raw_position};
 }
 
 }  // namespace spool::bench

@@ -131,20 +131,30 @@ TEMPLATE_TEST_CASE("until the servo has found its stops the loops wait at the op
   CHECK(ran == 10);
 }
 
-TEMPLATE_TEST_CASE("f_turb^-1 runs at the requested air flow by default, at the air-mass meter's flow when chosen",
+TEMPLATE_TEST_CASE("f_turb^-1 runs at the achievable air flow by default, at the request or the air-mass meter's flow when chosen",
                    "[cascade][boost_controller][air_flow]", float, double) {
   using T = TestType;
+  using Requested = BoostController<ZeroSlopeSetpoint<T>, ConditionalIntegrator<T>, EmpiricalCompensator<T>, WastegateServo<T>, 10,
+                                    EcuSignals<T>, SpeedLoopStructure::reference_feedforward, CompensatorAirFlow::requested>;
   using Measured = BoostController<ZeroSlopeSetpoint<T>, ConditionalIntegrator<T>, EmpiricalCompensator<T>, WastegateServo<T>, 10,
                                    EcuSignals<T>, SpeedLoopStructure::reference_feedforward, CompensatorAirFlow::measured>;
-  static_assert(ThesisController<T>::compensator_air_flow == CompensatorAirFlow::requested);
+  static_assert(ThesisController<T>::compensator_air_flow == CompensatorAirFlow::achievable);
   BoostTuning tuning;
   tuning.speed_ceiling = units::rad_per_s(ceiling);
   const auto comp = design_empirical_compensator<T>(test::empirical_compensator).value();
-  auto requested = thesis_controller<T>();
+  auto achievable = thesis_controller<T>();
+  auto requested = design_boost_controller<Requested>(zero_slope<T>(), comp, plant_models, tuning).value().controller;
   auto measured = design_boost_controller<Measured>(zero_slope<T>(), comp, plant_models, tuning).value().controller;
 
-  // the throttle's loop lets the measured flow surge 25 % above the request, as in a boost rise
-  constexpr double request = 0.08, surge = 0.10;
+  // three different flows: the request at the requested boost, the achievable one, and the
+  // meter's surging 12.5 % above the achievable one
+  constexpr double request = 0.10, held = 0.08, surge = 0.09;
+  auto with_flows = [](EcuSignals<T> s) {
+    s.air_flow_request = units::MassFlow<T>::from_value(T(request));
+    s.air_flow_achievable = units::MassFlow<T>::from_value(T(held));
+    s.air_flow = units::MassFlow<T>::from_value(T(surge));
+    return s;
+  };
   auto run = [&](auto& c) {
     plant::ElectricActuator actuator;
     for (long k = 0; k < 10000 && c.servo().mode() == ServoMode::searching; ++k) {
@@ -154,9 +164,7 @@ TEMPLATE_TEST_CASE("f_turb^-1 runs at the requested air flow by default, at the 
     REQUIRE(c.servo().mode() == ServoMode::running);
     typename std::remove_cvref_t<decltype(c)>::output y{};
     for (int j = 0; j < 25; ++j) {
-      auto s = signals<T>(180e3, 175e3, 12500.0, actuator.sensor());
-      s.air_flow = units::MassFlow<T>::from_value(T(surge));
-      y = c.step(s);
+      y = c.step(with_flows(signals<T>(180e3, 175e3, 12500.0, actuator.sensor())));
       actuator.step(static_cast<double>(y.duty), 1e-3);
     }
     return y;
@@ -168,17 +176,19 @@ TEMPLATE_TEST_CASE("f_turb^-1 runs at the requested air flow by default, at the 
   const T tol = std::is_same_v<T, float> ? T(2e-3) : T(1e-9);
   // f_turb of the commanded position is the speed F_speed asked for (or, at a stop, the stop's
   // speed), at the chosen flow only
-  auto check = [&](auto& c, double chosen, double other) {
+  auto check = [&](auto& c, double chosen, double other, double third) {
     const auto y = run(c);
     const auto& f_turb = c.speed_loop().compensator();
     INFO("saturation " << static_cast<int>(y.saturation));  // at a stop, virtual_speed is f_turb of the stop
     const T v = y.virtual_speed.value();
     CHECK(f_turb.speed(y.wastegate_request, at(chosen)).value() == Approx(v).epsilon(tol));
     CHECK(std::abs(f_turb.speed(y.wastegate_request, at(other)).value() - v) > T(0.01) * v);
+    CHECK(std::abs(f_turb.speed(y.wastegate_request, at(third)).value() - v) > T(0.01) * v);
   };
-  check(requested, request, surge);
-  check(measured, surge, request);
-  // the same request with the measured flow at the request: both choices command the same
+  check(achievable, held, request, surge);
+  check(requested, request, held, surge);
+  check(measured, surge, held, request);
+  // the three flows equal: every choice commands the same
   auto same = [&](auto c) {
     plant::ElectricActuator actuator;
     for (long k = 0; k < 10000 && c.servo().mode() == ServoMode::searching; ++k) {
@@ -193,7 +203,49 @@ TEMPLATE_TEST_CASE("f_turb^-1 runs at the requested air flow by default, at the 
     }
     return u;
   };
-  CHECK(same(thesis_controller<T>()) == same(design_boost_controller<Measured>(zero_slope<T>(), comp, plant_models, tuning).value().controller));
+  const T u = same(thesis_controller<T>());
+  CHECK(u == same(design_boost_controller<Requested>(zero_slope<T>(), comp, plant_models, tuning).value().controller));
+  CHECK(u == same(design_boost_controller<Measured>(zero_slope<T>(), comp, plant_models, tuning).value().controller));
+}
+
+TEMPLATE_TEST_CASE("f1 reads the air flow at the requested boost, not the achievable one", "[cascade][boost_controller][air_flow]",
+                   float, double) {
+  using T = TestType;
+  using Physical = BoostController<PhysicalSetpoint<T>, ConditionalIntegrator<T>, EmpiricalCompensator<T>>;
+  BoostTuning tuning;
+  tuning.speed_ceiling = units::rad_per_s(ceiling);
+  const auto comp = design_empirical_compensator<T>(test::empirical_compensator).value();
+  // (4.13) with c1, c2, c3 of a compressor of this size; the speeds are below the ceiling
+  const PhysicalSetpointParameters law{8.5e-4, 2.6e1, -1.3e6};
+  const PhysicalSetpoint<T> f1(law, units::rad_per_s(ceiling));
+  auto c = design_boost_controller<Physical>(f1, comp, plant_models, tuning).value().controller;
+  plant::ElectricActuator actuator;
+  for (long k = 0; k < 10000 && c.servo().mode() == ServoMode::searching; ++k) {
+    const auto y = c.step(signals<T>(180e3, 120e3, 8000.0, actuator.sensor()));
+    actuator.step(static_cast<double>(y.duty), 1e-3);
+  }
+  REQUIRE(c.servo().mode() == ServoMode::running);
+  auto s = signals<T>(180e3, 150e3, 12500.0, actuator.sensor());
+  s.air_flow_request = units::MassFlow<T>::from_value(T(0.16));
+  s.air_flow_achievable = units::MassFlow<T>::from_value(T(0.08));
+  s.air_flow = units::MassFlow<T>::from_value(T(0.09));
+  typename Physical::output y{};
+  bool ran = false;  // the step on which f1 runs
+  for (int j = 0; j < 10 && !ran; ++j) {
+    y = c.step(s);
+    ran = c.slow_loops_ran();
+  }
+  REQUIRE(ran);
+  // (4.13) written out: rho cp T01 (Pi^k - 1) = c1 w^2 + c2 m w + c3 m^2, solved for w
+  auto speed_at = [&](double m) {
+    const auto gas = air<double>();
+    const double p01 = 100e3, t01 = 298.0, rho = p01 / (gas.R.value() * t01);
+    const double energy = rho * gas.cp().value() * t01 * (std::pow(180e3 / p01, gas.isentropic_exponent()) - 1.0);
+    return (-law.c2 * m + std::sqrt(law.c2 * law.c2 * m * m - 4.0 * law.c1 * (law.c3 * m * m - energy))) / (2.0 * law.c1);
+  };
+  const double ff = static_cast<double>(y.turbo_speed_feedforward.value());
+  CHECK(ff == Approx(speed_at(0.16)).epsilon(std::is_same_v<T, float> ? 1e-5 : 1e-12));
+  CHECK(std::abs(ff - speed_at(0.08)) > 0.03 * ff);  // 8 529 against 8 082 rad/s
 }
 
 TEMPLATE_TEST_CASE("the composed controller steps without allocating and stays in its limits for any input",
@@ -214,11 +266,12 @@ TEMPLATE_TEST_CASE("the composed controller steps without allocating and stays i
     auto s = signals<T>(100e3 + 1e5 * random[k], 1e5 * (1 + random[(k + 1) % random.size()]), 1e4 * random[(k + 2) % random.size()],
                         0.5 + 0.3 * random[(k + 3) % random.size()]);
     const T h = hostile[k % hostile.size()];
-    switch (k % 7) {
+    switch (k % 8) {
       case 0: s.boost_pressure = units::Pressure<T>::from_value(h); break;
       case 1: s.turbo_speed = units::AngularVelocity<T>::from_value(h); break;
       case 2: s.air_flow = units::MassFlow<T>::from_value(h); break;
       case 5: s.air_flow_request = units::MassFlow<T>::from_value(h); break;
+      case 6: s.air_flow_achievable = units::MassFlow<T>::from_value(h); break;
       case 3: s.wastegate_raw_position = h; break;
       case 4: s.boost_pressure_request = units::Pressure<T>::from_value(h); break;
       default: s.ambient_temperature = units::Temperature<T>::from_value(h); break;

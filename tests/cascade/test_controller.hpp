@@ -45,6 +45,7 @@ EcuSignals<T> signals(double p_ref, double p, double n_t, double raw) {
   EcuSignals<T> s{};
   s.boost_pressure_request = units::Pressure<T>::from_value(T(p_ref));
   s.air_flow_request = units::MassFlow<T>::from_value(T(0.08));
+  s.air_flow_achievable = units::MassFlow<T>::from_value(T(0.08));
   s.boost_pressure = units::Pressure<T>::from_value(T(p));
   s.turbo_speed = units::AngularVelocity<T>::from_value(T(n_t));
   s.air_flow = units::MassFlow<T>::from_value(T(0.08));

@@ -6,7 +6,7 @@
 
 struct Signals {
   spool::units::Pressure<float> boost_pressure_request, boost_pressure, ambient_pressure;
-  spool::units::MassFlow<float> air_flow_request, air_flow, fuel_flow;
+  spool::units::MassFlow<float> air_flow_request, air_flow_achievable, air_flow, fuel_flow;
 #ifndef SPOOL_FAILTEST_KO
   spool::units::AngularVelocity<float> turbo_speed;
 #endif

@@ -11,7 +11,7 @@ struct Signals {
 #else
   spool::units::Temperature<float> boost_pressure;
 #endif
-  spool::units::MassFlow<float> air_flow_request, air_flow, fuel_flow;
+  spool::units::MassFlow<float> air_flow_request, air_flow_achievable, air_flow, fuel_flow;
   spool::units::AngularVelocity<float> turbo_speed;
   spool::units::Temperature<float> ambient_temperature;
   float wastegate_raw_position;

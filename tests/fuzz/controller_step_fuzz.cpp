@@ -2,8 +2,8 @@
 //
 // The first byte picks the state the steps start from: the servo searching its stops (after
 // key-on), running (after a search on the actuator model), or running in the boost-feedback
-// fallback. The rest is read as steps of ten floats, every bit pattern (NaN, infinities,
-// subnormals, extremes) allowed: the ten signals of EcuSignals. After every step the duty
+// fallback. The rest is read as steps of eleven floats, every bit pattern (NaN, infinities,
+// subnormals, extremes) allowed: the eleven signals of EcuSignals. After every step the duty
 // must be finite and within the PWM limits, the position request within [0, 1] and the speed
 // reference within [0, ceiling]; anything else aborts (a finding).
 #include "spool/plant/electric_actuator.hpp"
@@ -63,11 +63,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   Supervised c = starts.controllers[data[0] % 3];
   const T pwm_min = c.servo().coefficients().pwm_min, pwm_max = c.servo().coefficients().pwm_max;
   const std::uint8_t* p = data + 1;
-  constexpr std::size_t step_bytes = 10 * sizeof(T);
+  constexpr std::size_t step_bytes = 11 * sizeof(T);
   for (std::size_t left = size - 1; left >= step_bytes; left -= step_bytes) {
     EcuSignals<T> s;
     s.boost_pressure_request = units::Pressure<T>::from_value(take(p));
     s.air_flow_request = units::MassFlow<T>::from_value(take(p));
+    s.air_flow_achievable = units::MassFlow<T>::from_value(take(p));
     s.boost_pressure = units::Pressure<T>::from_value(take(p));
     s.turbo_speed = units::AngularVelocity<T>::from_value(take(p));
     s.air_flow = units::MassFlow<T>::from_value(take(p));

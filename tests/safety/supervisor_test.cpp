@@ -303,13 +303,14 @@ TEMPLATE_TEST_CASE("the supervised controller stays within its limits for any in
     // the position from the actuator model, so that the servo finds its stops and runs
     auto in = signals<T>(100e3 + 1e5 * r(0), 1e5 * (1 + r(1)), 1e4 * r(2), actuator.sensor());
     const T h = hostile[(k / 7) % hostile.size()];
-    switch (k % 7) {
+    switch (k % 8) {
       case 0: in.boost_pressure = units::Pressure<T>::from_value(h); break;
       case 1: in.turbo_speed = units::AngularVelocity<T>::from_value(h); break;
       case 2: in.air_flow = units::MassFlow<T>::from_value(h); break;
       case 3: in.wastegate_raw_position = h; break;
       case 4: in.boost_pressure_request = units::Pressure<T>::from_value(h); break;
       case 5: in.ambient_pressure = units::Pressure<T>::from_value(h); break;
+      case 6: in.air_flow_achievable = units::MassFlow<T>::from_value(h); break;
       default: in.air_flow_request = units::MassFlow<T>::from_value(h); break;
     }
     const auto y = s.step(in);

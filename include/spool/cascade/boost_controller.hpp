@@ -2,7 +2,7 @@
 //
 //   every N fast steps (the boost and speed loops, e.g. 10 ms):
 //     omega_ref = clamp(f1(p_ref, m_ref) + F_boost(p_ref - p_ic), 0, omega_max)   boost_loop.hpp
-//     u_wg      = f_turb^-1(omega_ref + F_speed(omega_ref - N_t), m_c,SP, m_f)     speed_controller.hpp
+//     u_wg      = f_turb^-1(omega_ref + F_speed(omega_ref - N_t), m_c,ach, m_f)    speed_controller.hpp
 //                 (without the first omega_ref in the thesis' feedback structure)
 //   every fast step (e.g. 1 ms):
 //     duty      = servo(u_wg, wastegate position sensor)                           wastegate_servo.hpp
@@ -19,11 +19,15 @@
 // f_turb^-1, conditional integration at the stops; speed_controller.hpp); `feedback`, with the
 // air flow A `measured`, is the thesis' loop of Fig. 4.20 as published.
 //
-// The compensator's air flow A is the requested one by default, the m_c,SP that f1 reads too:
-// f_turb^-1 then gives the position that holds omega_ref at the air flow the engine settles
-// at. The thesis' f_turb reads the air-mass meter (`measured`); while the boost rises at part
-// load the throttle's loop lets the measured flow surge, and f_turb^-1 follows the surge
-// (docs/cascade/boost_controller.md, the fourth of the choices beyond the thesis).
+// The compensator's air flow A is by default the achievable request m_c,ach (ecu_signals.hpp):
+// the request while the throttle's loop holds it, the flow the engine breathes at wide-open
+// throttle. f_turb^-1 then gives the position that holds omega_ref at the air flow the engine
+// is held at. The thesis' f_turb reads the air-mass meter (`measured`); while the boost rises
+// at part load the throttle's loop lets the measured flow surge, and f_turb^-1 follows the
+// surge. f1 reads m_c,SP, the flow at the requested boost; at wide-open throttle it is above
+// the achievable one, and f_turb^-1 at it (`requested`) opens the wastegate for a flow that is
+// not there yet (docs/cascade/boost_controller.md, the fourth and fifth of the choices beyond
+// the thesis).
 //
 // Swapping a method is a change of one type:
 //   BoostController<PhysicalSetpoint<float>, ConditionalIntegrator<float>, EmpiricalCompensator<float>>
@@ -51,15 +55,16 @@ namespace spool {
 
 /// Which air flow the compensator f_turb (and its inverse) is evaluated at.
 enum class CompensatorAirFlow {
-  requested,  ///< the air-flow request m_c,SP, as f1: the flow the engine settles at
-  measured,   ///< the air-mass meter's m_a, as in the thesis
+  achievable,  ///< the achievable request: the request the throttle holds, wide open the flow there is
+  requested,   ///< the air-flow request m_c,SP, as f1: the flow at the requested boost
+  measured,    ///< the air-mass meter's m_a, as in the thesis
 };
 
 template <class Setpoint, class Correction, Compensator Comp, class Servo = WastegateServo<typename Setpoint::scalar>,
           std::uint32_t N = 10, class Signals = EcuSignals<typename Setpoint::scalar>,
           SpeedLoopStructure SpeedLoop = SpeedLoopStructure::reference_feedforward,
-          CompensatorAirFlow AirFlow = CompensatorAirFlow::requested>
-  requires(detail::check_ecu_signals<Signals, typename Setpoint::scalar>())
+          CompensatorAirFlow AirFlow = CompensatorAirFlow::achievable>
+  requires(detail::check_ecu_signals<Signals, typename Setpoint::scalar, AirFlow == CompensatorAirFlow::achievable>())
 class BoostController {
  public:
   using scalar = typename Setpoint::scalar;
@@ -107,7 +112,8 @@ class BoostController {
   /// Where f_turb and f_turb^-1 are evaluated for the signals `s`: the air flow chosen by
   /// AirFlow, the fuel flow and the ambient conditions.
   [[nodiscard]] static constexpr const units::MassFlow<scalar>& compensator_air_flow_of(const input& s) noexcept {
-    if constexpr (AirFlow == CompensatorAirFlow::requested) return s.air_flow_request;
+    if constexpr (AirFlow == CompensatorAirFlow::achievable) return s.air_flow_achievable;
+    else if constexpr (AirFlow == CompensatorAirFlow::requested) return s.air_flow_request;
     else return s.air_flow;
   }
   [[nodiscard]] static constexpr CompensatorInput<scalar> compensator_input(const input& s) noexcept {

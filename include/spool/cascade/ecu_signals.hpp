@@ -5,6 +5,13 @@
 // project's own may replace this one: it must have each member below with the same quantity
 // type. A member that is missing or of another quantity fails to compile with a sentence that
 // names it (check_ecu_signals()).
+//
+// The two air-flow requests differ only where the throttle cannot hold the request. While the
+// torque structure's throttle loop holds an air mass, both are that request. At wide-open
+// throttle, `air_flow_request` is the flow the engine will breathe at the requested boost (the
+// set point of the compressor flow f1 needs) and `air_flow_achievable` is the flow it breathes
+// at the present boost, the air-mass meter's (docs/cascade/boost_controller.md, the fifth of the
+// choices beyond the thesis).
 #pragma once
 
 #include <concepts>
@@ -17,7 +24,8 @@ namespace spool {
 template <std::floating_point T>
 struct EcuSignals {
   units::Pressure<T> boost_pressure_request;  ///< p_ic,ref
-  units::MassFlow<T> air_flow_request;        ///< m_c,SP, for the set point (4.13), (4.14) and, by default, f_turb
+  units::MassFlow<T> air_flow_request;        ///< m_c,SP: the air flow at the requested boost, for the set point (4.13), (4.14)
+  units::MassFlow<T> air_flow_achievable;     ///< m_c,SP limited to what the engine breathes now, for f_turb by default
   units::Pressure<T> boost_pressure;          ///< p_ic, after the intercooler
   units::AngularVelocity<T> turbo_speed;      ///< N_t
   units::MassFlow<T> air_flow;                ///< m_a, from the air-mass meter (the supervisor's checks; f_turb if chosen)
@@ -32,6 +40,7 @@ namespace detail {
 // Each getter is invocable on a bundle exactly when the bundle has that member.
 inline constexpr auto get_boost_pressure_request = [](const auto& s) -> decltype((s.boost_pressure_request)) { return s.boost_pressure_request; };
 inline constexpr auto get_air_flow_request = [](const auto& s) -> decltype((s.air_flow_request)) { return s.air_flow_request; };
+inline constexpr auto get_air_flow_achievable = [](const auto& s) -> decltype((s.air_flow_achievable)) { return s.air_flow_achievable; };
 inline constexpr auto get_boost_pressure = [](const auto& s) -> decltype((s.boost_pressure)) { return s.boost_pressure; };
 inline constexpr auto get_turbo_speed = [](const auto& s) -> decltype((s.turbo_speed)) { return s.turbo_speed; };
 inline constexpr auto get_air_flow = [](const auto& s) -> decltype((s.air_flow)) { return s.air_flow; };
@@ -50,12 +59,15 @@ consteval bool signal_is() {
 }
 
 /// The signals bundle S is checked member by member; each failure is one sentence.
-template <class S, class T>
+/// `air_flow_achievable` is needed only where the compensator reads it.
+template <class S, class T, bool ReadsAchievable = true>
 consteval bool check_ecu_signals() {
   static_assert(has_signal<S, get_boost_pressure_request>, "The controller's signals have no `boost_pressure_request`: f1 and F_boost need the requested boost pressure.");
   static_assert(signal_is<S, get_boost_pressure_request, units::Pressure<T>>(), "The signal `boost_pressure_request` must be a units::Pressure of the controller's scalar type.");
-  static_assert(has_signal<S, get_air_flow_request>, "The controller's signals have no `air_flow_request`: the set point f1 needs the requested air flow.");
+  static_assert(has_signal<S, get_air_flow_request>, "The controller's signals have no `air_flow_request`: the set point f1 needs the air flow at the requested boost.");
   static_assert(signal_is<S, get_air_flow_request, units::MassFlow<T>>(), "The signal `air_flow_request` must be a units::MassFlow of the controller's scalar type.");
+  static_assert(!ReadsAchievable || has_signal<S, get_air_flow_achievable>, "The controller's signals have no `air_flow_achievable`: the compensator f_turb reads the air-flow request limited to what the engine breathes now (CompensatorAirFlow::achievable, the default).");
+  static_assert(signal_is<S, get_air_flow_achievable, units::MassFlow<T>>(), "The signal `air_flow_achievable` must be a units::MassFlow of the controller's scalar type.");
   static_assert(has_signal<S, get_boost_pressure>, "The controller's signals have no `boost_pressure`: F_boost feeds back on the measured boost pressure.");
   static_assert(signal_is<S, get_boost_pressure, units::Pressure<T>>(), "The signal `boost_pressure` must be a units::Pressure of the controller's scalar type.");
   static_assert(has_signal<S, get_turbo_speed>, "The controller's signals have no `turbo_speed`: F_speed feeds back on the measured turbo speed.");

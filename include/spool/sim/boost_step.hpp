@@ -91,8 +91,20 @@ EcuSignals<T> ecu_signals(const plant::EngineMeasurements& m, double boost_reque
                           double stoichiometric_afr) {
   EcuSignals<T> s;
   s.boost_pressure_request = units::Pressure<T>::from_value(static_cast<T>(boost_request));
-  // wide open, the request is the air flow there is (the torque structure's request follows it)
-  s.air_flow_request = units::MassFlow<T>::from_value(static_cast<T>(o.air_per_rev > 0 ? air_flow_request_of(o) : m.air_flow));
+  if (o.air_per_rev > 0) {  // the throttle's loop holds the request
+    const auto request = units::MassFlow<T>::from_value(static_cast<T>(air_flow_request_of(o)));
+    s.air_flow_request = s.air_flow_achievable = request;
+  } else {
+    // wide open, the engine breathes the flow there is; at the requested boost it will breathe
+    // that flow scaled to it, as W_ac = eta_vol V_d w_e p_im / (4 pi R T_im) is at a constant
+    // eta_vol and charge temperature (docs/plant/engine.md). A boost reading below ambient (a
+    // sensor fault) counts as ambient, a non-finite one as the request.
+    const double boost =
+        std::isfinite(m.boost_pressure) ? std::max(m.boost_pressure, m.ambient_pressure) : boost_request;
+    const double filling = boost > 0 && std::isfinite(boost_request) ? boost_request / boost : 1.0;
+    s.air_flow_request = units::MassFlow<T>::from_value(static_cast<T>(m.air_flow * filling));
+    s.air_flow_achievable = units::MassFlow<T>::from_value(static_cast<T>(m.air_flow));
+  }
   s.boost_pressure = units::Pressure<T>::from_value(static_cast<T>(m.boost_pressure));
   s.turbo_speed = units::AngularVelocity<T>::from_value(static_cast<T>(m.turbo_speed));
   s.air_flow = units::MassFlow<T>::from_value(static_cast<T>(m.air_flow));
