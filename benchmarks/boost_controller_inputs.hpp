@@ -30,7 +30,9 @@ EcuSignals<T> boost_signals(double request, double boost, double speed, double r
   using namespace spool::units;
   EcuSignals<T> s{};
   s.boost_pressure_request = Pressure<T>::from_value(static_cast<T>(request));
-  s.air_flow_request = MassFlow<T>::from_value(T(0.08));
+  // the request above the achievable one, as at wide-open throttle: the C reference's check to
+  // the bit then tells which of the two f_turb reads
+  s.air_flow_request = MassFlow<T>::from_value(T(0.09));
   s.air_flow_achievable = MassFlow<T>::from_value(T(0.08));
   s.boost_pressure = Pressure<T>::from_value(static_cast<T>(boost));
   s.turbo_speed = AngularVelocity<T>::from_value(static_cast<T>(speed));

@@ -264,7 +264,9 @@ int run_sweep(const plant::MeanValueEngine& engine, const BoostStepOptions& base
     for (const auto& r : x->rows) {
       const auto& m = r.result.metrics;
       char line[512];
-      std::snprintf(line, sizeof line, "%.0f,%.2f,%.0f,%.0f,%s,%.3f,%.3f,%.2f,%.4f,%.3f,%.2f,%.4f,%.2f,%.0f\n", s.rpm, s.load * 1e3,
+      // the fractions and the settling time with more digits than a table shows, so that a table
+      // printed from this file (scripts/sweep_table.py) rounds once
+      std::snprintf(line, sizeof line, "%.0f,%.2f,%.0f,%.0f,%s,%.3f,%.3f,%.2f,%.6f,%.6f,%.2f,%.6f,%.2f,%.0f\n", s.rpm, s.load * 1e3,
                     s.from / 1e3, s.to / 1e3, r.name.c_str(), limit_t90, m.rise_time_90, m.rise_time_90 / limit_t90, m.overshoot,
                     m.settling_time - m.rise_time_90, m.steady_state_error / 1e3, m.oscillation, m.wastegate_travel, m.turbo_speed_peak);
       std::fputs(line, f);

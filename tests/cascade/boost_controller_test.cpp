@@ -245,7 +245,7 @@ TEMPLATE_TEST_CASE("f1 reads the air flow at the requested boost, not the achiev
   };
   const double ff = static_cast<double>(y.turbo_speed_feedforward.value());
   CHECK(ff == Approx(speed_at(0.16)).epsilon(std::is_same_v<T, float> ? 1e-5 : 1e-12));
-  CHECK(std::abs(ff - speed_at(0.08)) > 0.03 * ff);  // 8 529 against 8 082 rad/s
+  CHECK(std::abs(ff - speed_at(0.08)) > 0.03 * ff);  // 8 527 against 8 081 rad/s
 }
 
 TEMPLATE_TEST_CASE("the composed controller steps without allocating and stays in its limits for any input",
@@ -265,7 +265,7 @@ TEMPLATE_TEST_CASE("the composed controller steps without allocating and stays i
   for (std::size_t k = 0; k < random.size(); ++k) {
     auto s = signals<T>(100e3 + 1e5 * random[k], 1e5 * (1 + random[(k + 1) % random.size()]), 1e4 * random[(k + 2) % random.size()],
                         0.5 + 0.3 * random[(k + 3) % random.size()]);
-    const T h = hostile[k % hostile.size()];
+    const T h = hostile[(k / 8) % hostile.size()];  // every signal meets every hostile value
     switch (k % 8) {
       case 0: s.boost_pressure = units::Pressure<T>::from_value(h); break;
       case 1: s.turbo_speed = units::AngularVelocity<T>::from_value(h); break;

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 using namespace spool;
@@ -189,4 +190,41 @@ TEST_CASE("the boost step says whether the throttle's loop held the air mass whe
   CHECK_FALSE(sim::air_mass_held(sim::BoostStepResult{}, o));  // no step recorded: NaN is not held
   o.air_per_rev = 0;  // wide open there is nothing to hold
   CHECK(sim::air_mass_held(*unheld, o));
+}
+
+TEST_CASE("the experiment's signals: two air-flow requests, one while the throttle holds the air mass, two wide open",
+          "[sim][boost_step][signals]") {
+  plant::EngineMeasurements m{};
+  m.air_flow = 0.09;
+  m.boost_pressure = 150e3;
+  m.ambient_pressure = 100e3;
+  m.ambient_temperature = 298.0;
+  m.turbo_speed = 12000.0;
+  m.wastegate_position = 0.4;
+  sim::BoostStepOptions o;
+  o.engine_speed_rpm = 3000.0;
+  constexpr double afr = 14.7;
+
+  // held: both are the held air mass times the revolutions per second, 1.59 g * 50 /s
+  o.air_per_rev = 1.59e-3;
+  auto s = sim::detail::ecu_signals<double>(m, 200e3, o, afr);
+  CHECK(s.air_flow_request.value() == Approx(1.59e-3 * 50.0).epsilon(1e-12));
+  CHECK(s.air_flow_achievable.value() == s.air_flow_request.value());
+  CHECK(s.air_flow.value() == 0.09);
+
+  // wide open: the meter's flow now, and that flow filled to the requested boost
+  o.air_per_rev = 0;
+  s = sim::detail::ecu_signals<double>(m, 200e3, o, afr);
+  CHECK(s.air_flow_achievable.value() == 0.09);
+  CHECK(s.air_flow_request.value() == Approx(0.09 * 200.0 / 150.0).epsilon(1e-12));
+  auto f = sim::detail::ecu_signals<float>(m, 200e3, o, afr);
+  CHECK(static_cast<double>(f.air_flow_request.value()) == Approx(0.12).epsilon(1e-6));
+
+  // a boost reading below ambient counts as ambient; a non-finite one leaves the flow as it is
+  m.boost_pressure = 20e3;
+  CHECK(sim::detail::ecu_signals<double>(m, 200e3, o, afr).air_flow_request.value() == Approx(0.09 * 2.0).epsilon(1e-12));
+  for (const double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    m.boost_pressure = bad;
+    CHECK(sim::detail::ecu_signals<double>(m, 200e3, o, afr).air_flow_request.value() == 0.09);
+  }
 }

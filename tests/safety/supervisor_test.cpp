@@ -302,7 +302,7 @@ TEMPLATE_TEST_CASE("the supervised controller stays within its limits for any in
     const auto r = [&](std::size_t i) { return random[(k * 7 + i) % random.size()]; };
     // the position from the actuator model, so that the servo finds its stops and runs
     auto in = signals<T>(100e3 + 1e5 * r(0), 1e5 * (1 + r(1)), 1e4 * r(2), actuator.sensor());
-    const T h = hostile[(k / 7) % hostile.size()];
+    const T h = hostile[(k / 8) % hostile.size()];  // every signal meets every hostile value
     switch (k % 8) {
       case 0: in.boost_pressure = units::Pressure<T>::from_value(h); break;
       case 1: in.turbo_speed = units::AngularVelocity<T>::from_value(h); break;
