@@ -7,7 +7,7 @@
 //   boost_step [--rpm 3000] [--load 1.59] [--from 170] [--to 210] [--setpoint physical|map|zero-slope]
 //              [--boost imc|integrator] [--all] [--sweep] [--json] [--out DIR]
 //              [--tc-speed S] [--tc-boost S] [--kb K] [--band RAD_S] [--pi 0|1] [--tc-baseline S]
-//              [--throttle-kp KP] [--throttle-ti S] [--setpoint-data map|engine]
+//              [--throttle-kp KP] [--throttle-ti S] [--setpoint-data map|engine] [--held-range]
 //
 // --load in g per revolution (0: wide-open throttle), --from/--to in kPa. --all runs every set
 // point with each F_boost, then the default cascade with f_turb at the air flow at the requested
@@ -26,9 +26,12 @@
 // --all's rows "requested m_c,SP", "measured m_a" and "Fig. 4.20 loop" are always the physical set point with the
 // IMC F_boost.
 // A run that steps before the throttle's loop holds its air mass (air_mass_held()) gets a warning on stderr.
+// --held-range prints, at --rpm, the boost range each held air mass allows (0.8 to 1.8 g/rev, and
+// --load's): a held-air-mass step must start and end within it.
 #include <spool/sim/boost_design.hpp>
 #include <spool/sim/boost_step.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -78,6 +81,36 @@ void print_table(const std::vector<Row>& rows, double limit) {
   }
 }
 
+/// The boost range a held air mass allows at the experiment's engine speed: per load, the
+/// steady states from the shut wastegate to the most open position at which the throttle still
+/// reaches the load (plant::load_line). A held-air-mass step must lie within one load's range.
+int print_held_range(const plant::MeanValueEngine& engine, const BoostStepOptions& o) {
+  std::vector<double> positions;
+  for (int i = 0; i <= 200; ++i) positions.push_back(i / 200.0);
+  const double w = o.engine_speed_rpm * std::numbers::pi / 30.0;
+  std::printf("held air mass at %.0f rpm: the boost from the most shut to the most open position that holds it\n",
+              o.engine_speed_rpm);
+  std::printf("%10s %14s %14s %11s %16s %14s\n", "load [g]", "highest [kPa]", "lowest [kPa]", "width [kPa]", "positions",
+              "throttle [%]");
+  std::vector<double> loads;  // 0.8 to 1.8 g/rev, and the experiment's own
+  for (int k = 8; k <= 18; ++k) loads.push_back(k * 0.1e-3);
+  if (o.air_per_rev > 0 && std::abs(std::remainder(o.air_per_rev, 0.1e-3)) > 1e-9) loads.push_back(o.air_per_rev);
+  std::sort(loads.begin(), loads.end());
+  for (const double load : loads) {
+    const auto line = plant::load_line(engine, w, load, positions);
+    if (line.empty()) {
+      std::printf("%10.2f %14s\n", load * 1e3, "out of reach");
+      continue;
+    }
+    const auto& shut = line.front();
+    const auto& open = line.back();
+    std::printf("%10.2f %14.1f %14.1f %11.1f %7.3f - %6.3f %14.1f\n", load * 1e3, shut.boost_pressure / 1e3,
+                open.boost_pressure / 1e3, (shut.boost_pressure - open.boost_pressure) / 1e3, shut.wastegate, open.wastegate,
+                open.throttle);
+  }
+  return 0;
+}
+
 /// On stderr, the first run that stepped before the throttle's loop held its air mass.
 void warn_unheld_air_mass(const std::vector<Row>& rows, const BoostStepOptions& o) {
   for (const auto& r : rows)
@@ -85,8 +118,8 @@ void warn_unheld_air_mass(const std::vector<Row>& rows, const BoostStepOptions& 
       std::fprintf(stderr,
                    "boost_step: warning: %.0f rpm, %.0f -> %.0f kPa, %s: the throttle's loop holds %.2f g/rev at the "
                    "step, not the requested %.2f; the figures measure the throttle's loop as much as the boost "
-                   "controller (a longer settling phase, BoostStepOptions::settle, or a faster throttle loop would "
-                   "hold it)\n",
+                   "controller (the first request may be outside the boost range this air mass allows, "
+                   "--held-range, or the settling phase too short for the throttle's loop)\n",
                    o.engine_speed_rpm, o.boost_before / 1e3, o.boost_after / 1e3, r.name.c_str(),
                    r.result.air_per_rev_at_step * 1e3, o.air_per_rev * 1e3);
       return;
@@ -286,7 +319,7 @@ int main(int argc, char** argv) {
   o.boost_before = 170e3;
   o.boost_after = 210e3;
   std::string out = ".", setpoint = "physical", boost = "imc";
-  bool json = false, all = false, sweep = false;
+  bool json = false, all = false, sweep = false, held_range = false;
   BoostTuning tuning;
   BaselineTuning baseline_tuning;
   PhysicalSetpointData setpoint_data = PhysicalSetpointData::compressor_map;
@@ -295,6 +328,7 @@ int main(int argc, char** argv) {
     const bool has = i + 1 < argc;
     if (a == "--json") json = true;
     else if (a == "--all") all = true;
+    else if (a == "--held-range") held_range = true;
     else if (a == "--sweep") sweep = true;
     else if (a == "--rpm" && has) o.engine_speed_rpm = std::atof(argv[++i]);
     else if (a == "--load" && has) o.air_per_rev = std::atof(argv[++i]) * 1e-3;
@@ -328,6 +362,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const plant::MeanValueEngine engine;
+  if (held_range) return print_held_range(engine, o);
   if (sweep) return run_sweep(engine, o, tuning, baseline_tuning, setpoint_data, out + "/boost_sweep.csv");
   std::vector<std::pair<std::string, std::string>> cascades{{setpoint, boost}};
   if (all)

@@ -70,9 +70,10 @@ struct BoostStepResult {
 };
 
 /// Whether the throttle's loop held the requested air mass at the step instant, within
-/// `tolerance` of it (always true wide open). The settling phase may be too short for the loop:
-/// a run that steps before the air mass is held measures the throttle's loop as much as the
-/// boost controller.
+/// `tolerance` of it (always true wide open). The settling phase may be too short for the loop,
+/// or the first request outside the boost range the air mass allows (plant::load_line): a run
+/// that steps before the air mass is held measures the throttle's loop as much as the boost
+/// controller.
 [[nodiscard]] inline bool air_mass_held(const BoostStepResult& r, const BoostStepOptions& o,
                                         double tolerance = 0.05) noexcept {
   if (!(o.air_per_rev > 0)) return true;
