@@ -55,7 +55,8 @@ if(SPOOL_BUILD_TESTS)
   # in the sweep label: under the sanitizers its steady states take minutes
   add_test(NAME example.boost_step_held_range COMMAND boost_step --rpm 2000 --held-range)
   set_tests_properties(example.boost_step_held_range PROPERTIES
-                       PASS_REGULAR_EXPRESSION "held air mass at 2000 rpm: the boost from" LABELS "example;sweep")
+                       PASS_REGULAR_EXPRESSION " 1\\.40 +1[0-9][0-9]\\.[0-9] +1[0-9][0-9]\\.[0-9] +[0-9]+\\.[0-9] "
+                       LABELS "example;sweep")
   # the sweep (seven steps, four controllers each): not in the sanitizer preset, where it takes minutes
   add_test(NAME example.boost_sweep COMMAND boost_step --sweep --out ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(example.boost_sweep PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*boost_sweep.csv" LABELS "example;sweep"

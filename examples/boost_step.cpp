@@ -37,6 +37,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <functional>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -83,18 +84,21 @@ void print_table(const std::vector<Row>& rows, double limit) {
 
 /// The boost range a held air mass allows at the experiment's engine speed: per load, the
 /// steady states from the shut wastegate to the most open position at which the throttle still
-/// reaches the load (plant::load_line). A held-air-mass step must lie within one load's range.
+/// reaches the load (plant::load_line on a grid of 0.005, the open end then bisected to 1e-4).
+/// A held-air-mass step must lie within one load's range.
 int print_held_range(const plant::MeanValueEngine& engine, const BoostStepOptions& o) {
+  constexpr int grid = 200;
   std::vector<double> positions;
-  for (int i = 0; i <= 200; ++i) positions.push_back(i / 200.0);
+  for (int i = 0; i <= grid; ++i) positions.push_back(i / static_cast<double>(grid));
   const double w = o.engine_speed_rpm * std::numbers::pi / 30.0;
   std::printf("held air mass at %.0f rpm: the boost from the most shut to the most open position that holds it\n",
               o.engine_speed_rpm);
-  std::printf("%10s %14s %14s %11s %16s %14s\n", "load [g]", "highest [kPa]", "lowest [kPa]", "width [kPa]", "positions",
-              "throttle [%]");
+  std::printf("%10s %14s %14s %11s %16s %14s\n", "load [g]", "highest [kPa]", "lowest [kPa]", "width [kPa]",
+              "positions", "throttle [%]");
   std::vector<double> loads;  // 0.8 to 1.8 g/rev, and the experiment's own
   for (int k = 8; k <= 18; ++k) loads.push_back(k * 0.1e-3);
-  if (o.air_per_rev > 0 && std::abs(std::remainder(o.air_per_rev, 0.1e-3)) > 1e-9) loads.push_back(o.air_per_rev);
+  const auto listed = [&](double l) { return std::abs(l - o.air_per_rev) < 1e-9; };
+  if (o.air_per_rev > 0 && std::none_of(loads.begin(), loads.end(), listed)) loads.push_back(o.air_per_rev);
   std::sort(loads.begin(), loads.end());
   for (const double load : loads) {
     const auto line = plant::load_line(engine, w, load, positions);
@@ -102,11 +106,24 @@ int print_held_range(const plant::MeanValueEngine& engine, const BoostStepOption
       std::printf("%10.2f %14s\n", load * 1e3, "out of reach");
       continue;
     }
-    const auto& shut = line.front();
-    const auto& open = line.back();
-    std::printf("%10.2f %14.1f %14.1f %11.1f %7.3f - %6.3f %14.1f\n", load * 1e3, shut.boost_pressure / 1e3,
-                open.boost_pressure / 1e3, (shut.boost_pressure - open.boost_pressure) / 1e3, shut.wastegate, open.wastegate,
-                open.throttle);
+    // the open end between the last position that reaches the load and the next
+    plant::LoadPoint open = line.back();
+    double beyond = open.wastegate + 1.0 / grid;
+    for (int k = 0; k < 6 && open.wastegate < 1.0; ++k) {
+      const double x = 0.5 * (open.wastegate + beyond);
+      if (auto p = plant::steady_state_at_load(engine, w, load, x)) open = *p;
+      else beyond = x;
+    }
+    const auto [lowest, highest] = std::minmax_element(line.begin(), line.end(), [](const auto& a, const auto& b) {
+      return a.boost_pressure < b.boost_pressure;
+    });
+    const double low = std::min(lowest->boost_pressure, open.boost_pressure), high = highest->boost_pressure;
+    // a position inside the range that did not reach the load (or a solve that failed) is a gap
+    const bool gaps = line.front().wastegate > 0 ||
+                      line.size() != static_cast<std::size_t>(std::lround(line.back().wastegate * grid)) + 1;
+    std::printf("%10.2f %14.1f %14.1f %11.1f %7.3f - %6.3f %14.1f%s\n", load * 1e3, high / 1e3, low / 1e3,
+                (high - low) / 1e3, line.front().wastegate, open.wastegate, open.throttle,
+                gaps ? "  (not every position between reaches it)" : "");
   }
   return 0;
 }
@@ -359,6 +376,14 @@ int main(int argc, char** argv) {
   }
   if (sweep && (json || all)) {
     std::fprintf(stderr, "boost_step: --sweep writes its own rows as CSV; --json and --all do not apply to it\n");
+    return 2;
+  }
+  if (held_range && (sweep || json || all)) {
+    std::fprintf(stderr, "boost_step: --held-range prints its own table; --sweep, --json and --all do not apply to it\n");
+    return 2;
+  }
+  if (held_range && !(o.engine_speed_rpm > 0 && std::isfinite(o.engine_speed_rpm))) {
+    std::fprintf(stderr, "boost_step: --held-range needs a positive --rpm\n");
     return 2;
   }
   const plant::MeanValueEngine engine;
