@@ -90,7 +90,7 @@ int print_held_range(const plant::MeanValueEngine& engine, const BoostStepOption
   constexpr int grid = 200;
   std::vector<double> positions;
   for (int i = 0; i <= grid; ++i) positions.push_back(i / static_cast<double>(grid));
-  const double w = o.engine_speed_rpm * std::numbers::pi / 30.0;
+  const double w = sim::detail::engine_speed_of(o);
   std::printf("held air mass at %.0f rpm: the boost from the most shut to the most open position that holds it\n",
               o.engine_speed_rpm);
   std::printf("%10s %14s %14s %11s %16s %14s\n", "load [g]", "highest [kPa]", "lowest [kPa]", "width [kPa]",
@@ -200,7 +200,7 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
 
   // the physical limit, through the same servo; the load line's steady position for the first
   // request is where the search for the position that holds it starts
-  const auto line = plant::load_line(engine, o.engine_speed_rpm * std::numbers::pi / 30.0, o.air_per_rev, co.positions);
+  const auto line = plant::load_line(engine, sim::detail::engine_speed_of(o), o.air_per_rev, co.positions);
   const double x_before = plant::wastegate_for_boost(line, o.boost_before);
   auto servo = design_wastegate_servo<double>(cal->models().actuator, tuning.servo);
   if (!servo) {
@@ -264,7 +264,7 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
     return std::nullopt;
   }
   if (verbose) {
-    const double w = o.engine_speed_rpm * std::numbers::pi / 30.0;
+    const double w = sim::detail::engine_speed_of(o);
     std::printf("  baseline: table %.3f at %.0f kPa, %.3f at %.0f kPa; path K %.4g Pa, T1 %.3g s, T2 %.3g s (fit %.1f %%); PID Kp %.4g per kPa, Ti %.3g s, Td %.3g s\n",
                 cal->baseline_table(w, o.boost_before), o.boost_before / 1e3, cal->baseline_table(w, o.boost_after), o.boost_after / 1e3,
                 d.total.model.K, d.total.model.T1, d.total.model.T2, d.total.fit_percent, baseline->pid.Kp * 1e3, baseline->pid.Ti, baseline->pid.Td);
