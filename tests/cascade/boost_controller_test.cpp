@@ -215,37 +215,23 @@ TEMPLATE_TEST_CASE("f_turb^-1 runs at the achievable air flow by default, at the
 TEMPLATE_TEST_CASE("f1 reads the air flow at the requested boost, not the achievable one", "[cascade][boost_controller][air_flow]",
                    float, double) {
   using T = TestType;
-  using Physical = BoostController<PhysicalSetpoint<T>, ConditionalIntegrator<T>, EmpiricalCompensator<T>>;
-  BoostTuning tuning;
-  tuning.speed_ceiling = units::rad_per_s(ceiling);
-  const auto comp = design_empirical_compensator<T>(test::empirical_compensator).value();
-  // (4.13) with c1, c2, c3 of a compressor of this size; the speeds are below the ceiling
-  const PhysicalSetpointParameters law{8.5e-4, 2.6e1, -1.3e6};
-  const PhysicalSetpoint<T> f1(law, units::rad_per_s(ceiling));
-  auto c = design_boost_controller<Physical>(f1, comp, plant_models, tuning).value().controller;
+  auto c = physical_controller<T>();
   plant::ElectricActuator actuator;
   finish_search(c, actuator);
   auto s = signals<T>(180e3, 150e3, 12500.0, actuator.sensor());
   s.air_flow_request = units::MassFlow<T>::from_value(T(0.16));
   s.air_flow_achievable = units::MassFlow<T>::from_value(T(0.08));
   s.air_flow = units::MassFlow<T>::from_value(T(0.09));
-  typename Physical::output y{};
+  typename PhysicalController<T>::output y{};
   bool ran = false;  // the step on which f1 runs
   for (int j = 0; j < 10 && !ran; ++j) {
     y = c.step(s);
     ran = c.slow_loops_ran();
   }
   REQUIRE(ran);
-  // (4.13) written out: rho cp T01 (Pi^k - 1) = c1 w^2 + c2 m w + c3 m^2, solved for w
-  auto speed_at = [&](double m) {
-    const auto gas = air<double>();
-    const double p01 = 100e3, t01 = 298.0, rho = p01 / (gas.R.value() * t01);
-    const double energy = rho * gas.cp().value() * t01 * (std::pow(180e3 / p01, gas.isentropic_exponent()) - 1.0);
-    return (-law.c2 * m + std::sqrt(law.c2 * law.c2 * m * m - 4.0 * law.c1 * (law.c3 * m * m - energy))) / (2.0 * law.c1);
-  };
   const double ff = static_cast<double>(y.turbo_speed_feedforward.value());
-  CHECK(ff == Approx(speed_at(0.16)).epsilon(std::is_same_v<T, float> ? 1e-5 : 1e-12));
-  CHECK(std::abs(ff - speed_at(0.08)) > 0.03 * ff);  // 8 527 against 8 081 rad/s
+  CHECK(ff == Approx(physical_speed(180e3, 0.16)).epsilon(std::is_same_v<T, float> ? 1e-5 : 1e-12));
+  CHECK(std::abs(ff - physical_speed(180e3, 0.08)) > 0.03 * ff);  // 8 527 against 8 081 rad/s
 }
 
 TEMPLATE_TEST_CASE("the composed controller steps without allocating and stays in its limits for any input",

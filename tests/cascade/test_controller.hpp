@@ -6,7 +6,9 @@
 #include "spool/cascade/boost_controller.hpp"
 #include "spool/cascade/design_boost_controller.hpp"
 #include "spool/compensator/empirical_compensator.hpp"
+#include "spool/setpoint/physical_setpoint.hpp"
 #include "spool/setpoint/zero_slope_setpoint.hpp"
+#include "spool/turbo/gas.hpp"
 
 #include "compensator/test_compensators.hpp"
 
@@ -27,6 +29,17 @@ inline double zero_slope_speed(double p_ref, double p01, double t01) {
   return w_max * std::pow((p_ref / p01 - 1) / (pi_max - 1), 1 / exponent) * std::sqrt(t01 / t_ref);
 }
 
+/// (4.13) with c1, c2, c3 of a compressor of this size; its speeds are below the ceiling
+inline const PhysicalSetpointParameters physical_law{8.5e-4, 2.6e1, -1.3e6};
+/// (4.13) written out: rho cp T01 (Pi^k - 1) = c1 w^2 + c2 m w + c3 m^2, solved for w
+inline double physical_speed(double p_ref, double m, double p01 = 100e3, double t01 = 298.0) {
+  const auto gas = air<double>();
+  const double rho = p01 / (gas.R.value() * t01);
+  const double energy = rho * gas.cp().value() * t01 * (std::pow(p_ref / p01, gas.isentropic_exponent()) - 1.0);
+  const auto& c = physical_law;
+  return (-c.c2 * m + std::sqrt(c.c2 * c.c2 * m * m - 4.0 * c.c1 * (c.c3 * m * m - energy))) / (2.0 * c.c1);
+}
+
 const ActuatorMotor motor{16.0, units::ms(20.0), units::ms(2.0)};
 /// (5.2) T_t 0.5 s, (5.1) K_p 15 Pa per rad/s and T_p 0.1 s, the motor above
 inline const BoostPlantModels plant_models{{-5e4, 0.5, 0.0}, {15.0, 0.1, 0.0}, motor};
@@ -38,6 +51,18 @@ ThesisController<T> thesis_controller() {
   t.speed_ceiling = units::rad_per_s(ceiling);
   auto comp = design_empirical_compensator<T>(test::empirical_compensator).value();
   return design_boost_controller<ThesisController<T>>(zero_slope<T>(), comp, m, t).value().controller;
+}
+
+/// The same cascade with the physical set point (4.13) of `physical_law`, which reads the air-flow request.
+template <class T> using PhysicalController = BoostController<PhysicalSetpoint<T>, ConditionalIntegrator<T>, EmpiricalCompensator<T>>;
+
+template <class T>
+PhysicalController<T> physical_controller() {
+  BoostTuning t;
+  t.speed_ceiling = units::rad_per_s(ceiling);
+  auto comp = design_empirical_compensator<T>(test::empirical_compensator).value();
+  const PhysicalSetpoint<T> f1(physical_law, units::rad_per_s(ceiling));
+  return design_boost_controller<PhysicalController<T>>(f1, comp, plant_models, t).value().controller;
 }
 
 template <class T>

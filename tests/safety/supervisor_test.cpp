@@ -280,6 +280,45 @@ TEMPLATE_TEST_CASE("both sensors lost, overspeed and overboost each open the was
   }
 }
 
+TEMPLATE_TEST_CASE("a request cut to the overboost release level cuts the air-flow request f1 reads in proportion",
+                   "[safety][supervisor][air_flow]", float, double) {
+  using T = TestType;
+  auto o = options();  // overboost release 200 kPa
+  o.surge_limit = false;
+  auto c = design_supervised_boost_controller<SupervisedBoostController<PhysicalController<T>>>(physical_controller<T>(), map_for_tests(),
+                                                                                                 plant_models, o)
+               .value();
+  // every pair of readings is f1's own at the measured flow, so that the plausibility check passes
+  auto at = [](double p_ref, double m_request, double p, double raw) {
+    auto s = signals<T>(p_ref, p, physical_speed(p, 0.1), raw);
+    s.air_flow = units::MassFlow<T>::from_value(T(0.1));
+    s.air_flow_request = units::MassFlow<T>::from_value(T(m_request));
+    s.air_flow_achievable = units::MassFlow<T>::from_value(T(0.1));
+    return s;
+  };
+  plant::ElectricActuator actuator;
+  for (long k = 0; k < 10000 && c.servo().mode() == ServoMode::searching; ++k)
+    actuator.step(static_cast<double>(c.step(at(150e3, 0.1, 150e3, actuator.sensor())).duty), 1e-3);
+  REQUIRE(c.servo().mode() == ServoMode::running);
+  const double tolerance = std::is_same_v<T, float> ? 1e-5 : 1e-12;
+  auto feedforward = [&](double p_ref, double m_request, std::uint32_t status) {
+    double ff = NAN;
+    for (int j = 0; j < 10; ++j) {
+      const auto y = c.step(at(p_ref, m_request, 190e3, actuator.sensor()));
+      actuator.step(static_cast<double>(y.duty), 1e-3);
+      CHECK(y.status == status);
+      if (c.controller().slow_loops_ran()) ff = static_cast<double>(y.turbo_speed_feedforward.value());
+    }
+    return ff;
+  };
+  // 400 kPa cut to 200 kPa: f1 at 200 kPa and 0.2 * 200 / 400 = 0.1 kg/s, not at 0.2
+  const double cut = feedforward(400e3, 0.2, FaultStatus::request_limited);
+  CHECK(cut == Approx(physical_speed(200e3, 0.1)).epsilon(tolerance));
+  CHECK(std::abs(cut - physical_speed(200e3, 0.2)) > 0.05 * cut);  // 8 856 against 9 620 rad/s
+  // a request the supervisor serves keeps its flow
+  CHECK(feedforward(180e3, 0.12, 0) == Approx(physical_speed(180e3, 0.12)).epsilon(tolerance));
+}
+
 TEMPLATE_TEST_CASE("the supervised controller stays within its limits for any input, without allocating",
                    "[safety][supervisor][hostile][alloc]", float, double) {
   using T = TestType;

@@ -27,7 +27,8 @@
 //        the cascade                  otherwise;
 //   4. the request the loops see is the driver's, limited to the surge margin (SurgeLimiter)
 //      and to the overboost protection's release level (a request the latch would not let
-//      go at is not served: it is the torque structure's error, not the engine's need).
+//      go at is not served: it is the torque structure's error, not the engine's need); the
+//      air-flow request f1 reads, the flow at the requested boost, is cut in proportion.
 //
 // The overspeed protection uses the turbo speed only while it is in use, the overboost
 // protection the boost pressure only while it is in use; a protection that has tripped stays
@@ -154,6 +155,7 @@ class SupervisedBoostController {
       limited.boost_pressure_request = units::Pressure<T>::from_value(highest);
       f |= FaultStatus::request_limited;
     }
+    limit_air_flow_request(limited, s.boost_pressure_request.value());
 
     typename Controller::authority a{};
     const bool safe = controller_.servo().mode() == ServoMode::fault || (f & (FaultStatus::overspeed | FaultStatus::overboost)) ||
@@ -167,7 +169,7 @@ class SupervisedBoostController {
       f |= FaultStatus::fallback_boost_feedback;
       const CompensatorInput<T> op = Controller::compensator_input(s);
       const auto& f_turb = controller_.speed_loop().compensator();
-      const SetpointInput<T> request{limited.boost_pressure_request, s.air_flow_request, s.ambient_pressure, s.ambient_temperature};
+      const SetpointInput<T> request{limited.boost_pressure_request, limited.air_flow_request, s.ambient_pressure, s.ambient_temperature};
       const bool entering = !fallback_running_, slow = controller_.slow_loops_due();
       // f1 once per step it is needed: on entry and when the slow loops run
       const T ff = entering || slow ? c_.fallback_setpoint.step(request).turbo_speed.value() : T(0);
@@ -230,6 +232,20 @@ class SupervisedBoostController {
   [[nodiscard]] const Coefficients& coefficients() const noexcept { return c_; }
 
  private:
+  /// The air-flow request f1 reads (m_c,SP, the flow at the requested boost) follows a cut of
+  /// the boost request: scaled by p_lim / p_req, the flow the cylinders take at the lower boost
+  /// with a constant volumetric efficiency and charge temperature at wide-open throttle. Where
+  /// the throttle holds a smaller charge the true flow stays the request, and the scaled one is
+  /// low: f1 then asks for less speed than the cut boost needs, never more. The achievable flow
+  /// f_turb^-1 reads is what the engine breathes now, and is left as it is: lowering it would
+  /// make f_turb^-1 close the wastegate further for the same speed.
+  static void limit_air_flow_request(input& limited, T requested) noexcept {
+    const T cut = limited.boost_pressure_request.value();
+    if (!(cut < requested) || !(cut > T(0)) || !std::isfinite(requested)) return;
+    const T scaled = limited.air_flow_request.value() * (cut / requested);
+    if (std::isfinite(scaled)) limited.air_flow_request = units::MassFlow<T>::from_value(scaled);
+  }
+
   Controller controller_{};
   Coefficients c_{};
   std::uint32_t speed_healthy_ = 0, boost_healthy_ = 0;
