@@ -57,6 +57,11 @@ if(SPOOL_BUILD_TESTS)
   set_tests_properties(example.boost_step_held_range PROPERTIES
                        PASS_REGULAR_EXPRESSION " 1\\.40 +1[0-9][0-9]\\.[0-9] +1[0-9][0-9]\\.[0-9] +[0-9]+\\.[0-9] "
                        LABELS "example;sweep")
+  # the compensator against the steady states at 3000 rpm; in the sweep label with the held range
+  add_test(NAME example.boost_step_compensator_error COMMAND boost_step --rpm 3000 --load 1.59 --compensator-error)
+  set_tests_properties(example.boost_step_compensator_error PROPERTIES
+                       PASS_REGULAR_EXPRESSION "wide open +0\\.00 +[0-9.]+ +0\\.[0-9]+ +[0-9]+ +[0-9]+ +[-+][0-9]+ +0\\.[0-9]+.* 1\\.59 +0\\.00 "
+                       LABELS "example;sweep")
   # the sweep (seven steps, four controllers each): not in the sanitizer preset, where it takes minutes
   add_test(NAME example.boost_sweep COMMAND boost_step --sweep --out ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(example.boost_sweep PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*boost_sweep.csv" LABELS "example;sweep"
@@ -68,6 +73,19 @@ if(SPOOL_BUILD_TESTS)
              COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/sweep_table.py ${CMAKE_CURRENT_BINARY_DIR}/boost_sweep.csv)
     set_tests_properties(example.boost_sweep_table PROPERTIES FIXTURES_REQUIRED boost_sweep_csv LABELS "example;sweep"
                          PASS_REGULAR_EXPRESSION "\\| 3000 \\| 1\\.59 g/rev \\| 170 -> 210 \\| [0-9.]+ \\| physical \\+ IMC \\|")
+  endif()
+  # the goals checked on the sweep's rows, and on one step run for it
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME example.boost_goals_sweep
+             COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/boost_goals.py --csv ${CMAKE_CURRENT_BINARY_DIR}/boost_sweep.csv)
+    set_tests_properties(example.boost_goals_sweep PROPERTIES FIXTURES_REQUIRED boost_sweep_csv LABELS "example;sweep"
+                         PASS_REGULAR_EXPRESSION "cascade map \\+ imc: every goal met on [0-7] of 7 steps")
+    file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/goals)
+    add_test(NAME example.boost_goals_run
+             COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/boost_goals.py $<TARGET_FILE:boost_step> --steps 0:120:160
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/goals)
+    set_tests_properties(example.boost_goals_run PROPERTIES LABELS "example;sweep"
+                         PASS_REGULAR_EXPRESSION "3000 rpm, wide open, 120 -> 160 kPa +cascade physical \\+ imc .*every goal met on [01] of 1 steps")
   endif()
   # the physical set point fitted to the engine's steady states instead of the compressor map; in
   # the sweep label, which the sanitizer preset leaves out: example.boost_step runs the same code

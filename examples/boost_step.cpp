@@ -8,6 +8,7 @@
 //              [--boost imc|integrator] [--all] [--sweep] [--json] [--out DIR]
 //              [--tc-speed S] [--tc-boost S] [--kb K] [--band RAD_S] [--pi 0|1] [--tc-baseline S]
 //              [--throttle-kp KP] [--throttle-ti S] [--setpoint-data map|engine] [--held-range]
+//              [--compensator-error]
 //
 // --load in g per revolution (0: wide-open throttle), --from/--to in kPa. --all runs every set
 // point with each F_boost, then the default cascade with f_turb at the air flow at the requested
@@ -27,7 +28,9 @@
 // IMC F_boost.
 // A run that steps before the throttle's loop holds its air mass (air_mass_held()) gets a warning on stderr.
 // --held-range prints, at --rpm, the boost range each held air mass allows (0.8 to 1.8 g/rev, and
-// --load's): a held-air-mass step must start and end within it.
+// --load's): a held-air-mass step must start and end within it. --compensator-error prints the
+// empirical compensator's speed and inverse against the engine's steady states at --rpm, wide
+// open and at --load.
 #include <spool/sim/boost_design.hpp>
 #include <spool/sim/boost_step.hpp>
 
@@ -125,6 +128,47 @@ int print_held_range(const plant::MeanValueEngine& engine, const BoostStepOption
                 (high - low) / 1e3, line.front().wastegate, open.wastegate, open.throttle,
                 gaps ? "  (not every position between reaches it)" : "");
   }
+  return 0;
+}
+
+/// The empirical compensator f_turb as the experiment calibrates it (over every engine speed of
+/// BoostCalibrationOptions), against the engine's steady states at the experiment's engine speed:
+/// wide open and at --load, at the calibration's wastegate positions. Its error there is the
+/// speed loop's to remove, and where f_turb^-1 at each steady state's own air flow returns nearly
+/// the same position for every speed, the path from the virtual speed to the wastegate has
+/// almost no gain.
+int print_compensator_error(const plant::MeanValueEngine& engine, const BoostStepOptions& o) {
+  const BoostCalibrationOptions co;
+  auto cal = calibrate_boost_controller(engine, o.plant.actuator, co);
+  if (!cal) {
+    std::fprintf(stderr, "boost_step: %s\n", cal.error().message.c_str());
+    return 1;
+  }
+  const auto comp = design_empirical_compensator<double>(cal->compensator_fit.parameters);
+  if (!comp) {
+    std::fprintf(stderr, "boost_step: %s\n", comp.error().message.c_str());
+    return 1;
+  }
+  const auto& fit = cal->compensator_fit;
+  std::printf("empirical compensator (4.33)-(4.35), fitted on %zu steady states at %zu engine speeds (position error mean %.3f, "
+              "max %.3f),\nagainst the steady states at %.0f rpm\n",
+              cal->compensator_samples, co.engine_speeds_rpm.size(), fit.error.mean, fit.error.max, o.engine_speed_rpm);
+  std::printf("%10s %9s %10s %10s %11s %13s %10s %16s\n", "load [g]", "position", "p_ic [kPa]", "m [kg/s]", "N [rad/s]",
+              "f_turb [rad/s]", "error", "f_turb^-1(N)");
+  const plant::EngineInput ambient;
+  std::vector<double> loads{0.0};
+  if (o.air_per_rev > 0) loads.push_back(o.air_per_rev);
+  for (const double load : loads)
+    for (const auto& p : plant::load_line(engine, sim::detail::engine_speed_of(o), load, co.positions)) {
+      const CompensatorInput<double> op{units::kg_per_s(p.air_flow), units::kg_per_s(p.fuel_flow), units::Pa(ambient.ambient_pressure),
+                                        units::kelvin(ambient.ambient_temperature)};
+      const double model = comp->speed(units::Ratio<double>::from_value(p.wastegate), op).value();
+      const double back = comp->inverse(units::rad_per_s(p.turbo_speed), op).position.value();
+      if (load > 0) std::printf("%10.2f", load * 1e3);
+      else std::printf("%10s", "wide open");
+      std::printf(" %9.2f %10.1f %10.4f %11.0f %13.0f %+10.0f %16.3f\n", p.wastegate, p.boost_pressure / 1e3, p.air_flow, p.turbo_speed,
+                  model, model - p.turbo_speed, back);
+    }
   return 0;
 }
 
@@ -336,7 +380,7 @@ int main(int argc, char** argv) {
   o.boost_before = 170e3;
   o.boost_after = 210e3;
   std::string out = ".", setpoint = "physical", boost = "imc";
-  bool json = false, all = false, sweep = false, held_range = false;
+  bool json = false, all = false, sweep = false, held_range = false, compensator_error = false;
   BoostTuning tuning;
   BaselineTuning baseline_tuning;
   PhysicalSetpointData setpoint_data = PhysicalSetpointData::compressor_map;
@@ -346,6 +390,7 @@ int main(int argc, char** argv) {
     if (a == "--json") json = true;
     else if (a == "--all") all = true;
     else if (a == "--held-range") held_range = true;
+    else if (a == "--compensator-error") compensator_error = true;
     else if (a == "--sweep") sweep = true;
     else if (a == "--rpm" && has) o.engine_speed_rpm = std::atof(argv[++i]);
     else if (a == "--load" && has) o.air_per_rev = std::atof(argv[++i]) * 1e-3;
@@ -378,16 +423,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "boost_step: --sweep writes its own rows as CSV; --json and --all do not apply to it\n");
     return 2;
   }
-  if (held_range && (sweep || json || all)) {
-    std::fprintf(stderr, "boost_step: --held-range prints its own table; --sweep, --json and --all do not apply to it\n");
+  if ((held_range || compensator_error) && (sweep || json || all || (held_range && compensator_error))) {
+    std::fprintf(stderr, "boost_step: --held-range and --compensator-error print their own tables; --sweep, --json, --all and "
+                         "each other do not apply to them\n");
     return 2;
   }
-  if (held_range && !(o.engine_speed_rpm > 0 && std::isfinite(o.engine_speed_rpm))) {
-    std::fprintf(stderr, "boost_step: --held-range needs a positive --rpm\n");
+  if ((held_range || compensator_error) && !(o.engine_speed_rpm > 0 && std::isfinite(o.engine_speed_rpm))) {
+    std::fprintf(stderr, "boost_step: --held-range and --compensator-error need a positive --rpm\n");
     return 2;
   }
   const plant::MeanValueEngine engine;
   if (held_range) return print_held_range(engine, o);
+  if (compensator_error) return print_compensator_error(engine, o);
   if (sweep) return run_sweep(engine, o, tuning, baseline_tuning, setpoint_data, out + "/boost_sweep.csv");
   std::vector<std::pair<std::string, std::string>> cascades{{setpoint, boost}};
   if (all)
