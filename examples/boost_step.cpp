@@ -57,17 +57,18 @@ using Imc = Pid<double, units::si::pressure, units::si::angular_velocity>;
 template <class F1, class FBoost>
 using ThesisCascade = BoostController<F1, FBoost, EmpiricalCompensator<double>>;
 /// the default cascade with f_turb at the air flow at the requested boost, as f1
-using RequestedFlowCascade = BoostController<PhysicalSetpoint<double>, Imc, EmpiricalCompensator<double>, WastegateServo<double>, 10,
-                                             EcuSignals<double>, SpeedLoopStructure::reference_feedforward,
-                                             CompensatorAirFlow::requested>;
+using RequestedFlowCascade =
+    BoostController<PhysicalSetpoint<double>, Imc, EmpiricalCompensator<double>, WastegateServo<double>, 10,
+                    EcuSignals<double>, SpeedLoopStructure::reference_feedforward, CompensatorAirFlow::requested>;
 /// the default cascade with f_turb at the measured air flow, as in the thesis
-using MeasuredFlowCascade = BoostController<PhysicalSetpoint<double>, Imc, EmpiricalCompensator<double>, WastegateServo<double>, 10,
-                                            EcuSignals<double>, SpeedLoopStructure::reference_feedforward,
-                                            CompensatorAirFlow::measured>;
+using MeasuredFlowCascade =
+    BoostController<PhysicalSetpoint<double>, Imc, EmpiricalCompensator<double>, WastegateServo<double>, 10,
+                    EcuSignals<double>, SpeedLoopStructure::reference_feedforward, CompensatorAirFlow::measured>;
 /// the thesis' speed loop of Fig. 4.20 as published (feedback only, back-calculation through
 /// f_turb, f_turb at the measured air flow)
-using FeedbackCascade = BoostController<PhysicalSetpoint<double>, Imc, EmpiricalCompensator<double>, WastegateServo<double>, 10,
-                                        EcuSignals<double>, SpeedLoopStructure::feedback, CompensatorAirFlow::measured>;
+using FeedbackCascade =
+    BoostController<PhysicalSetpoint<double>, Imc, EmpiricalCompensator<double>, WastegateServo<double>, 10,
+                    EcuSignals<double>, SpeedLoopStructure::feedback, CompensatorAirFlow::measured>;
 
 struct Row {
   std::string name;
@@ -75,13 +76,13 @@ struct Row {
 };
 
 void print_table(const std::vector<Row>& rows, double limit) {
-  std::printf("%-32s %8s %8s %9s %9s %9s %9s %7s %9s\n", "controller", "t90 [s]", "t90/lim", "overshoot", "settle[s]", "ss [kPa]",
-              "osc", "travel", "N_pk[k/s]");
+  std::printf("%-32s %8s %8s %9s %9s %9s %9s %7s %9s\n", "controller", "t90 [s]", "t90/lim", "overshoot", "settle[s]",
+              "ss [kPa]", "osc", "travel", "N_pk[k/s]");
   for (const auto& r : rows) {
     const auto& m = r.result.metrics;
-    std::printf("%-32s %8.3f %8.2f %8.1f%% %9.3f %9.2f %8.1f%% %7.2f %9.2f\n", r.name.c_str(), m.rise_time_90, m.rise_time_90 / limit,
-                100 * m.overshoot, m.settling_time - m.rise_time_90, m.steady_state_error / 1e3, 100 * m.oscillation, m.wastegate_travel,
-                m.turbo_speed_peak / 1e3);
+    std::printf("%-32s %8.3f %8.2f %8.1f%% %9.3f %9.2f %8.1f%% %7.2f %9.2f\n", r.name.c_str(), m.rise_time_90,
+                m.rise_time_90 / limit, 100 * m.overshoot, m.settling_time - m.rise_time_90, m.steady_state_error / 1e3,
+                100 * m.oscillation, m.wastegate_travel, m.turbo_speed_peak / 1e3);
   }
 }
 
@@ -114,12 +115,13 @@ int print_held_range(const plant::MeanValueEngine& engine, const BoostStepOption
     double beyond = open.wastegate + 1.0 / grid;
     for (int k = 0; k < 6 && open.wastegate < 1.0; ++k) {
       const double x = 0.5 * (open.wastegate + beyond);
-      if (auto p = plant::steady_state_at_load(engine, w, load, x)) open = *p;
-      else beyond = x;
+      if (auto p = plant::steady_state_at_load(engine, w, load, x))
+        open = *p;
+      else
+        beyond = x;
     }
-    const auto [lowest, highest] = std::minmax_element(line.begin(), line.end(), [](const auto& a, const auto& b) {
-      return a.boost_pressure < b.boost_pressure;
-    });
+    const auto [lowest, highest] = std::minmax_element(
+        line.begin(), line.end(), [](const auto& a, const auto& b) { return a.boost_pressure < b.boost_pressure; });
     const double low = std::min(lowest->boost_pressure, open.boost_pressure), high = highest->boost_pressure;
     // a position inside the range that did not reach the load (or a solve that failed) is a gap
     const bool gaps = line.front().wastegate > 0 ||
@@ -150,9 +152,10 @@ int print_compensator_error(const plant::MeanValueEngine& engine, const BoostSte
     return 1;
   }
   const auto& fit = cal->compensator_fit;
-  std::printf("empirical compensator (4.33)-(4.35), fitted on %zu steady states at %zu engine speeds (position error mean %.3f, "
-              "max %.3f),\nagainst the steady states at %.0f rpm\n",
-              cal->compensator_samples, co.engine_speeds_rpm.size(), fit.error.mean, fit.error.max, o.engine_speed_rpm);
+  std::printf(
+      "empirical compensator (4.33)-(4.35), fitted on %zu steady states at %zu engine speeds\n"
+      "(position error mean %.3f, max %.3f), against the steady states at %.0f rpm\n",
+      cal->compensator_samples, co.engine_speeds_rpm.size(), fit.error.mean, fit.error.max, o.engine_speed_rpm);
   std::printf("%10s %9s %10s %10s %11s %13s %10s %16s\n", "load [g]", "position", "p_ic [kPa]", "m [kg/s]", "N [rad/s]",
               "f_turb [rad/s]", "error", "f_turb^-1(N)");
   const plant::EngineInput ambient;
@@ -160,14 +163,17 @@ int print_compensator_error(const plant::MeanValueEngine& engine, const BoostSte
   if (o.air_per_rev > 0) loads.push_back(o.air_per_rev);
   for (const double load : loads)
     for (const auto& p : plant::load_line(engine, sim::detail::engine_speed_of(o), load, co.positions)) {
-      const CompensatorInput<double> op{units::kg_per_s(p.air_flow), units::kg_per_s(p.fuel_flow), units::Pa(ambient.ambient_pressure),
+      const CompensatorInput<double> op{units::kg_per_s(p.air_flow), units::kg_per_s(p.fuel_flow),
+                                        units::Pa(ambient.ambient_pressure),
                                         units::kelvin(ambient.ambient_temperature)};
       const double model = comp->speed(units::Ratio<double>::from_value(p.wastegate), op).value();
       const double back = comp->inverse(units::rad_per_s(p.turbo_speed), op).position.value();
-      if (load > 0) std::printf("%10.2f", load * 1e3);
-      else std::printf("%10s", "wide open");
-      std::printf(" %9.2f %10.1f %10.4f %11.0f %13.0f %+10.0f %16.3f\n", p.wastegate, p.boost_pressure / 1e3, p.air_flow, p.turbo_speed,
-                  model, model - p.turbo_speed, back);
+      if (load > 0)
+        std::printf("%10.2f", load * 1e3);
+      else
+        std::printf("%10s", "wide open");
+      std::printf(" %9.2f %10.1f %10.4f %11.0f %13.0f %+10.0f %16.3f\n", p.wastegate, p.boost_pressure / 1e3,
+                  p.air_flow, p.turbo_speed, model, model - p.turbo_speed, back);
     }
   return 0;
 }
@@ -189,17 +195,22 @@ void warn_unheld_air_mass(const std::vector<Row>& rows, const BoostStepOptions& 
 
 void print_json(const BoostStepOptions& o, double limit, const std::vector<Row>& rows) {
   using examples::json_number;
-  std::printf("{\"engine_speed_rpm\": %s, \"air_per_rev_g\": %s, \"boost_from_kpa\": %s, \"boost_to_kpa\": %s, \"physical_limit_t90_s\": %s, \"controllers\": {",
-              json_number(o.engine_speed_rpm).c_str(), json_number(o.air_per_rev * 1e3).c_str(), json_number(o.boost_before / 1e3).c_str(),
-              json_number(o.boost_after / 1e3).c_str(), json_number(limit).c_str());
+  std::printf(
+      "{\"engine_speed_rpm\": %s, \"air_per_rev_g\": %s, \"boost_from_kpa\": %s, \"boost_to_kpa\": %s, "
+      "\"physical_limit_t90_s\": %s, \"controllers\": {",
+      json_number(o.engine_speed_rpm).c_str(), json_number(o.air_per_rev * 1e3).c_str(),
+      json_number(o.boost_before / 1e3).c_str(), json_number(o.boost_after / 1e3).c_str(), json_number(limit).c_str());
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const auto& m = rows[i].result.metrics;
-    std::printf("%s\"%s\": {\"t90_s\": %s, \"t90_over_limit\": %s, \"overshoot\": %s, \"settling_after_t90_s\": %s, "
-                "\"steady_state_error_kpa\": %s, \"oscillation\": %s, \"wastegate_travel\": %s, \"turbo_speed_peak_rad_s\": %s}",
-                i ? ", " : "", rows[i].name.c_str(), json_number(m.rise_time_90).c_str(), json_number(m.rise_time_90 / limit).c_str(),
-                json_number(m.overshoot).c_str(), json_number(m.settling_time - m.rise_time_90).c_str(),
-                json_number(m.steady_state_error / 1e3).c_str(), json_number(m.oscillation).c_str(), json_number(m.wastegate_travel).c_str(),
-                json_number(m.turbo_speed_peak).c_str());
+    std::printf(
+        "%s\"%s\": {\"t90_s\": %s, \"t90_over_limit\": %s, \"overshoot\": %s, \"settling_after_t90_s\": %s, "
+        "\"steady_state_error_kpa\": %s, \"oscillation\": %s, \"wastegate_travel\": %s, "
+        "\"turbo_speed_peak_rad_s\": %s}",
+        i ? ", " : "", rows[i].name.c_str(), json_number(m.rise_time_90).c_str(),
+        json_number(m.rise_time_90 / limit).c_str(), json_number(m.overshoot).c_str(),
+        json_number(m.settling_time - m.rise_time_90).c_str(), json_number(m.steady_state_error / 1e3).c_str(),
+        json_number(m.oscillation).c_str(), json_number(m.wastegate_travel).c_str(),
+        json_number(m.turbo_speed_peak).c_str());
   }
   std::printf("}}\n");
 }
@@ -210,10 +221,11 @@ struct Experiment {
 
 /// Calibrates on the engine model at the experiment's operating point, runs the physical limit,
 /// the named cascades (set point, F_boost), optionally the feedback speed loop, and the baseline.
-std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, const BoostStepOptions& o, const BoostTuning& tuning,
-                                         const BaselineTuning& baseline_tuning, PhysicalSetpointData setpoint_data,
-                                         const std::vector<std::pair<std::string, std::string>>& cascades, bool feedback_row,
-                                         bool verbose) {
+std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, const BoostStepOptions& o,
+                                         const BoostTuning& tuning, const BaselineTuning& baseline_tuning,
+                                         PhysicalSetpointData setpoint_data,
+                                         const std::vector<std::pair<std::string, std::string>>& cascades,
+                                         bool feedback_row, bool verbose) {
   BoostCalibrationOptions co;
   co.identification_rpm = o.engine_speed_rpm;
   co.identification_load = o.air_per_rev;  // 0: wide open, as the experiment
@@ -230,16 +242,21 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
   const auto& d = cal->dynamics;
   if (verbose) {
     std::printf("calibration on the engine model:\n");
-    std::printf("  zero slope (4.16): N_max %.0f rad/s, Pi_max %.3f, exponent %.3f\n", cal->zero_slope.parameters.max_map_speed.value(),
-                cal->zero_slope.parameters.max_pressure_ratio, cal->zero_slope.parameters.exponent);
-    std::printf("  physical set point (4.13): c1 %.4g c2 %.4g c3 %.4g, speed error mean %.1f %% over %s\n", cal->physical.parameters.c1,
-                cal->physical.parameters.c2, cal->physical.parameters.c3, 100 * cal->physical.speed_error.mean,
-                cal->physical_samples ? (std::to_string(cal->physical_samples) + " steady states").c_str() : "the compressor map");
-    std::printf("  empirical compensator: %zu steady states, position error mean %.3f, max %.3f\n", cal->compensator_samples,
-                cal->compensator_fit.error.mean, cal->compensator_fit.error.max);
-    std::printf("  identified at %.0f rpm, %.2f g/rev: T_t %.3f s (L %.3f s, fit %.1f %%), K_p %.2f Pa/(rad/s), T_p %.3f s (fit %.1f %%)\n",
-                co.identification_rpm, co.identification_load * 1e3, d.speed.model.T, d.speed.model.L, d.speed.fit_percent,
-                d.boost.model.K, d.boost.model.T, d.boost.fit_percent);
+    std::printf("  zero slope (4.16): N_max %.0f rad/s, Pi_max %.3f, exponent %.3f\n",
+                cal->zero_slope.parameters.max_map_speed.value(), cal->zero_slope.parameters.max_pressure_ratio,
+                cal->zero_slope.parameters.exponent);
+    std::printf("  physical set point (4.13): c1 %.4g c2 %.4g c3 %.4g, speed error mean %.1f %% over %s\n",
+                cal->physical.parameters.c1, cal->physical.parameters.c2, cal->physical.parameters.c3,
+                100 * cal->physical.speed_error.mean,
+                cal->physical_samples ? (std::to_string(cal->physical_samples) + " steady states").c_str()
+                                      : "the compressor map");
+    std::printf("  empirical compensator: %zu steady states, position error mean %.3f, max %.3f\n",
+                cal->compensator_samples, cal->compensator_fit.error.mean, cal->compensator_fit.error.max);
+    std::printf(
+        "  identified at %.0f rpm, %.2f g/rev: T_t %.3f s (L %.3f s, fit %.1f %%), K_p %.2f Pa/(rad/s), "
+        "T_p %.3f s (fit %.1f %%)\n",
+        co.identification_rpm, co.identification_load * 1e3, d.speed.model.T, d.speed.model.L, d.speed.fit_percent,
+        d.boost.model.K, d.boost.model.T, d.boost.fit_percent);
   }
 
   // the physical limit, through the same servo; the load line's steady position for the first
@@ -266,8 +283,9 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
       return false;
     }
     if (verbose && x.rows.empty())
-      std::printf("  F_speed (4.42): Kp %.4g, Ti %.3g s, Td %.3g s for L %.3f s; F_boost K_I %.4g rad/s per Pa s\n", design->speed.Kp,
-                  design->speed.Ti, design->speed.Td, design->speed_delay, design->boost_integral_gain);
+      std::printf("  F_speed (4.42): Kp %.4g, Ti %.3g s, Td %.3g s for L %.3f s; F_boost K_I %.4g rad/s per Pa s\n",
+                  design->speed.Kp, design->speed.Ti, design->speed.Td, design->speed_delay,
+                  design->boost_integral_gain);
     auto r = run_boost_step(engine, design->controller, o);
     if (!r) {
       std::fprintf(stderr, "boost_step: %s: %s\n", name.c_str(), r.error().message.c_str());
@@ -309,9 +327,12 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
   }
   if (verbose) {
     const double w = sim::detail::engine_speed_of(o);
-    std::printf("  baseline: table %.3f at %.0f kPa, %.3f at %.0f kPa; path K %.4g Pa, T1 %.3g s, T2 %.3g s (fit %.1f %%); PID Kp %.4g per kPa, Ti %.3g s, Td %.3g s\n",
-                cal->baseline_table(w, o.boost_before), o.boost_before / 1e3, cal->baseline_table(w, o.boost_after), o.boost_after / 1e3,
-                d.total.model.K, d.total.model.T1, d.total.model.T2, d.total.fit_percent, baseline->pid.Kp * 1e3, baseline->pid.Ti, baseline->pid.Td);
+    std::printf(
+        "  baseline: table %.3f at %.0f kPa, %.3f at %.0f kPa; path K %.4g Pa, T1 %.3g s, T2 %.3g s (fit %.1f %%); "
+        "PID Kp %.4g per kPa, Ti %.3g s, Td %.3g s\n",
+        cal->baseline_table(w, o.boost_before), o.boost_before / 1e3, cal->baseline_table(w, o.boost_after),
+        o.boost_after / 1e3, d.total.model.K, d.total.model.T1, d.total.model.T2, d.total.fit_percent,
+        baseline->pid.Kp * 1e3, baseline->pid.Ti, baseline->pid.Td);
   }
   auto b = run_boost_step(engine, baseline->controller, o);
   if (!b) {
@@ -325,21 +346,26 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
 /// The sweep: one row per experiment and controller, to `path` and to stdout.
 int run_sweep(const plant::MeanValueEngine& engine, const BoostStepOptions& base, const BoostTuning& tuning,
               const BaselineTuning& baseline_tuning, PhysicalSetpointData setpoint_data, const std::string& path) {
-  struct Step { double rpm, load, from, to; };
+  struct Step {
+    double rpm, load, from, to;
+  };
   std::vector<Step> steps;
   // 40, 60 and 80 kPa inside what the engine reaches wide open: at 2000 rpm the shut wastegate
   // gives 213 kPa, so the 80 kPa step starts at 110 kPa and ends short of the seat
-  for (const auto& [from, to] : {std::pair{120e3, 160e3}, {120e3, 180e3}, {110e3, 190e3}}) steps.push_back({2000.0, 0.0, from, to});
+  for (const auto& [from, to] : {std::pair{120e3, 160e3}, {120e3, 180e3}, {110e3, 190e3}})
+    steps.push_back({2000.0, 0.0, from, to});
   for (double dp : {40e3, 60e3, 80e3}) steps.push_back({3000.0, 0.0, 120e3, 120e3 + dp});
   steps.push_back({3000.0, 1.59e-3, 170e3, 210e3});
-  const std::vector<std::pair<std::string, std::string>> cascades{{"physical", "imc"}, {"map", "imc"}, {"zero-slope", "imc"}};
+  const std::vector<std::pair<std::string, std::string>> cascades{
+      {"physical", "imc"}, {"map", "imc"}, {"zero-slope", "imc"}};
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) {
     std::fprintf(stderr, "boost_step: cannot write %s\n", path.c_str());
     return 1;
   }
-  const char* header = "engine_speed_rpm,air_per_rev_g,boost_from_kpa,boost_to_kpa,controller,limit_t90_s,t90_s,t90_over_limit,overshoot,"
-                       "settling_after_t90_s,steady_state_error_kpa,oscillation,wastegate_travel,turbo_speed_peak_rad_s\n";
+  const char* header =
+      "engine_speed_rpm,air_per_rev_g,boost_from_kpa,boost_to_kpa,controller,limit_t90_s,t90_s,t90_over_limit,"
+      "overshoot,settling_after_t90_s,steady_state_error_kpa,oscillation,wastegate_travel,turbo_speed_peak_rad_s\n";
   std::fputs(header, f);
   std::fputs(header, stdout);
   for (const auto& s : steps) {
@@ -360,9 +386,10 @@ int run_sweep(const plant::MeanValueEngine& engine, const BoostStepOptions& base
       char line[512];
       // the fractions and the settling time with more digits than a table shows, so that a table
       // printed from this file (scripts/sweep_table.py) rounds once
-      std::snprintf(line, sizeof line, "%.0f,%.2f,%.0f,%.0f,%s,%.3f,%.3f,%.2f,%.6f,%.6f,%.2f,%.6f,%.2f,%.0f\n", s.rpm, s.load * 1e3,
-                    s.from / 1e3, s.to / 1e3, r.name.c_str(), limit_t90, m.rise_time_90, m.rise_time_90 / limit_t90, m.overshoot,
-                    m.settling_time - m.rise_time_90, m.steady_state_error / 1e3, m.oscillation, m.wastegate_travel, m.turbo_speed_peak);
+      std::snprintf(line, sizeof line, "%.0f,%.2f,%.0f,%.0f,%s,%.3f,%.3f,%.2f,%.6f,%.6f,%.2f,%.6f,%.2f,%.0f\n", s.rpm,
+                    s.load * 1e3, s.from / 1e3, s.to / 1e3, r.name.c_str(), limit_t90, m.rise_time_90,
+                    m.rise_time_90 / limit_t90, m.overshoot, m.settling_time - m.rise_time_90,
+                    m.steady_state_error / 1e3, m.oscillation, m.wastegate_travel, m.turbo_speed_peak);
       std::fputs(line, f);
       std::fputs(line, stdout);
     }
@@ -387,25 +414,44 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has = i + 1 < argc;
-    if (a == "--json") json = true;
-    else if (a == "--all") all = true;
-    else if (a == "--held-range") held_range = true;
-    else if (a == "--compensator-error") compensator_error = true;
-    else if (a == "--sweep") sweep = true;
-    else if (a == "--rpm" && has) o.engine_speed_rpm = std::atof(argv[++i]);
-    else if (a == "--load" && has) o.air_per_rev = std::atof(argv[++i]) * 1e-3;
-    else if (a == "--from" && has) o.boost_before = std::atof(argv[++i]) * 1e3;
-    else if (a == "--to" && has) o.boost_after = std::atof(argv[++i]) * 1e3;
-    else if (a == "--setpoint" && has) setpoint = argv[++i];
-    else if (a == "--boost" && has) boost = argv[++i];
-    else if (a == "--out" && has) out = argv[++i];
-    else if (a == "--tc-speed" && has) tuning.speed_time_constant = units::seconds(std::atof(argv[++i]));
-    else if (a == "--tc-boost" && has) tuning.boost_time_constant = units::seconds(std::atof(argv[++i]));
-    else if (a == "--kb" && has) tuning.speed_back_calculation = std::atof(argv[++i]);
-    else if (a == "--throttle-kp" && has) o.throttle.Kp = std::atof(argv[++i]);
-    else if (a == "--throttle-ti" && has) o.throttle.Ti = std::atof(argv[++i]);
-    else if (a == "--band" && has) tuning.inner_band = units::rad_per_s(std::atof(argv[++i]));
-    else if (a == "--pi" && has) tuning.speed_derivative = std::atoi(argv[++i]) == 0;
+    if (a == "--json")
+      json = true;
+    else if (a == "--all")
+      all = true;
+    else if (a == "--held-range")
+      held_range = true;
+    else if (a == "--compensator-error")
+      compensator_error = true;
+    else if (a == "--sweep")
+      sweep = true;
+    else if (a == "--rpm" && has)
+      o.engine_speed_rpm = std::atof(argv[++i]);
+    else if (a == "--load" && has)
+      o.air_per_rev = std::atof(argv[++i]) * 1e-3;
+    else if (a == "--from" && has)
+      o.boost_before = std::atof(argv[++i]) * 1e3;
+    else if (a == "--to" && has)
+      o.boost_after = std::atof(argv[++i]) * 1e3;
+    else if (a == "--setpoint" && has)
+      setpoint = argv[++i];
+    else if (a == "--boost" && has)
+      boost = argv[++i];
+    else if (a == "--out" && has)
+      out = argv[++i];
+    else if (a == "--tc-speed" && has)
+      tuning.speed_time_constant = units::seconds(std::atof(argv[++i]));
+    else if (a == "--tc-boost" && has)
+      tuning.boost_time_constant = units::seconds(std::atof(argv[++i]));
+    else if (a == "--kb" && has)
+      tuning.speed_back_calculation = std::atof(argv[++i]);
+    else if (a == "--throttle-kp" && has)
+      o.throttle.Kp = std::atof(argv[++i]);
+    else if (a == "--throttle-ti" && has)
+      o.throttle.Ti = std::atof(argv[++i]);
+    else if (a == "--band" && has)
+      tuning.inner_band = units::rad_per_s(std::atof(argv[++i]));
+    else if (a == "--pi" && has)
+      tuning.speed_derivative = std::atoi(argv[++i]) == 0;
     else if (a == "--setpoint-data" && has) {
       const std::string v = argv[++i];
       if (v != "engine" && v != "map") {
@@ -413,7 +459,8 @@ int main(int argc, char** argv) {
         return 2;
       }
       setpoint_data = v == "map" ? PhysicalSetpointData::compressor_map : PhysicalSetpointData::engine_steady_states;
-    } else if (a == "--tc-baseline" && has) baseline_tuning.closed_loop_time_constant = units::seconds(std::atof(argv[++i]));
+    } else if (a == "--tc-baseline" && has)
+      baseline_tuning.closed_loop_time_constant = units::seconds(std::atof(argv[++i]));
     else {
       std::fprintf(stderr, "boost_step: unknown or incomplete option %s\n", a.c_str());
       return 2;
@@ -424,8 +471,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   if ((held_range || compensator_error) && (sweep || json || all || (held_range && compensator_error))) {
-    std::fprintf(stderr, "boost_step: --held-range and --compensator-error print their own tables; --sweep, --json, --all and "
-                         "each other do not apply to them\n");
+    std::fprintf(stderr,
+                 "boost_step: --held-range and --compensator-error print their own tables; --sweep, --json, --all and "
+                 "each other do not apply to them\n");
     return 2;
   }
   if ((held_range || compensator_error) && !(o.engine_speed_rpm > 0 && std::isfinite(o.engine_speed_rpm))) {
@@ -457,8 +505,8 @@ int main(int argc, char** argv) {
   warn_unheld_air_mass(rows, o);
 
   const std::string stem = out + "/boost_step";
-  if (!rows.front().result.trace.write_csv(stem + ".csv") || !rows.back().result.trace.write_csv(stem + "_baseline.csv") ||
-      !limit.trace.write_csv(stem + "_limit.csv")) {
+  if (!rows.front().result.trace.write_csv(stem + ".csv") ||
+      !rows.back().result.trace.write_csv(stem + "_baseline.csv") || !limit.trace.write_csv(stem + "_limit.csv")) {
     std::fprintf(stderr, "boost_step: cannot write %s.csv\n", stem.c_str());
     return 1;
   }
@@ -466,16 +514,26 @@ int main(int argc, char** argv) {
   const std::string xr = "set xrange [" + std::to_string(t0) + ":" + std::to_string(t0 + o.after + 0.5) + "]\n";
   const bool png = examples::plot(
       stem + ".gp",
-      "set terminal pngcairo size 1000,900\nset output '" + stem + ".png'\nset datafile separator ','\nset grid\n" + xr +
+      "set terminal pngcairo size 1000,900\nset output '" + stem + ".png'\nset datafile separator ','\nset grid\n" +
+          xr +
           "set multiplot layout 3,1\nset xlabel 't [s]'\n"
-          "plot '" + stem + ".csv' using 1:($2/1000) with lines title 'boost, cascade [kPa]', '" + stem +
+          "plot '" +
+          stem + ".csv' using 1:($2/1000) with lines title 'boost, cascade [kPa]', '" + stem +
           "_baseline.csv' using 1:($2/1000) with lines title 'boost, baseline', '" + stem +
-          "_limit.csv' using 1:($2/1000) with lines dt 2 title 'wastegate shut', '" + stem + ".csv' using 1:($3/1000) with lines title 'request'\n"
-          "plot '" + stem + ".csv' using 1:4 with lines title 'turbo speed, cascade [rad/s]', '' using 1:5 with lines title 'its reference', '" +
-          stem + "_baseline.csv' using 1:4 with lines title 'turbo speed, baseline'\n"
-          "plot '" + stem + ".csv' using 1:6 with lines title 'wastegate, cascade', '' using 1:7 with lines title 'its request', '" + stem +
-          "_baseline.csv' using 1:6 with lines title 'wastegate, baseline'\nunset multiplot\n");
-  if (!json) std::printf("\nwrote %s.csv, %s_baseline.csv, %s_limit.csv%s\n", stem.c_str(), stem.c_str(), stem.c_str(),
-                         png ? (" and " + stem + ".png").c_str() : "");
+          "_limit.csv' using 1:($2/1000) with lines dt 2 title 'wastegate shut', '" + stem +
+          ".csv' using 1:($3/1000) with lines title 'request'\n"
+          "plot '" +
+          stem +
+          ".csv' using 1:4 with lines title 'turbo speed, cascade [rad/s]', '' using 1:5 with lines title 'its "
+          "reference', '" +
+          stem +
+          "_baseline.csv' using 1:4 with lines title 'turbo speed, baseline'\n"
+          "plot '" +
+          stem +
+          ".csv' using 1:6 with lines title 'wastegate, cascade', '' using 1:7 with lines title 'its request', '" +
+          stem + "_baseline.csv' using 1:6 with lines title 'wastegate, baseline'\nunset multiplot\n");
+  if (!json)
+    std::printf("\nwrote %s.csv, %s_baseline.csv, %s_limit.csv%s\n", stem.c_str(), stem.c_str(), stem.c_str(),
+                png ? (" and " + stem + ".png").c_str() : "");
   return 0;
 }
