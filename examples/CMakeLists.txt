@@ -59,9 +59,9 @@ if(SPOOL_BUILD_TESTS)
                        LABELS "example;sweep")
   # the compensator against the steady states at 3000 rpm; in the sweep label with the held range
   add_test(NAME example.boost_step_compensator_error COMMAND boost_step --rpm 3000 --load 1.59 --compensator-error)
+  set(row "+0\\.00 +[0-9.]+ +0\\.[0-9]+ +[0-9]+ +[0-9]+ +[-+][0-9]+ +0\\.[0-9]+")
   set_tests_properties(example.boost_step_compensator_error PROPERTIES
-                       PASS_REGULAR_EXPRESSION "wide open +0\\.00 +[0-9.]+ +0\\.[0-9]+ +[0-9]+ +[0-9]+ +[-+][0-9]+ +0\\.[0-9]+.* 1\\.59 +0\\.00 "
-                       LABELS "example;sweep")
+                       PASS_REGULAR_EXPRESSION "wide open ${row}.* 1\\.59 ${row}" LABELS "example;sweep")
   # the sweep (seven steps, four controllers each): not in the sanitizer preset, where it takes minutes
   add_test(NAME example.boost_sweep COMMAND boost_step --sweep --out ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(example.boost_sweep PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*boost_sweep.csv" LABELS "example;sweep"
@@ -74,18 +74,23 @@ if(SPOOL_BUILD_TESTS)
     set_tests_properties(example.boost_sweep_table PROPERTIES FIXTURES_REQUIRED boost_sweep_csv LABELS "example;sweep"
                          PASS_REGULAR_EXPRESSION "\\| 3000 \\| 1\\.59 g/rev \\| 170 -> 210 \\| [0-9.]+ \\| physical \\+ IMC \\|")
   endif()
-  # the goals checked on the sweep's rows, and on one step run for it
+  # the goals checked on the sweep's rows and on one step run for it, to the verdicts of
+  # docs/cascade/boost_controller.md: a change of the experiment's results fails here until the
+  # docs say what it changed
   if(Python3_Interpreter_FOUND)
+    set(goals ${PROJECT_SOURCE_DIR}/scripts/boost_goals.py)
     add_test(NAME example.boost_goals_sweep
-             COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/boost_goals.py --csv ${CMAKE_CURRENT_BINARY_DIR}/boost_sweep.csv)
+             COMMAND Python3::Interpreter ${goals} --csv ${CMAKE_CURRENT_BINARY_DIR}/boost_sweep.csv)
     set_tests_properties(example.boost_goals_sweep PROPERTIES FIXTURES_REQUIRED boost_sweep_csv LABELS "example;sweep"
-                         PASS_REGULAR_EXPRESSION "cascade map \\+ imc: every goal met on [0-7] of 7 steps")
+                         PASS_REGULAR_EXPRESSION
+                         "physical \\+ imc: every goal met on 2 of 7.*map \\+ imc: every goal met on 6 of 7")
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/goals)
     add_test(NAME example.boost_goals_run
-             COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/boost_goals.py $<TARGET_FILE:boost_step> --steps 0:120:160
+             COMMAND Python3::Interpreter ${goals} $<TARGET_FILE:boost_step> --steps 0:120:160
                      --out ${CMAKE_CURRENT_BINARY_DIR}/goals)
     set_tests_properties(example.boost_goals_run PROPERTIES LABELS "example;sweep"
-                         PASS_REGULAR_EXPRESSION "3000 rpm, wide open, 120 -> 160 kPa +cascade physical \\+ imc .*every goal met on [01] of 1 steps")
+                         PASS_REGULAR_EXPRESSION
+                         "120 -> 160 kPa +cascade physical \\+ imc .* misses: settling 1\\.3[0-9]+ s")
   endif()
   # the physical set point fitted to the engine's steady states instead of the compressor map; in
   # the sweep label, which the sanitizer preset leaves out: example.boost_step runs the same code

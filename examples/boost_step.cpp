@@ -156,7 +156,7 @@ int print_compensator_error(const plant::MeanValueEngine& engine, const BoostSte
       "empirical compensator (4.33)-(4.35), fitted on %zu steady states at %zu engine speeds\n"
       "(position error mean %.3f, max %.3f), against the steady states at %.0f rpm\n",
       cal->compensator_samples, co.engine_speeds_rpm.size(), fit.error.mean, fit.error.max, o.engine_speed_rpm);
-  std::printf("%10s %9s %10s %10s %11s %13s %10s %16s\n", "load [g]", "position", "p_ic [kPa]", "m [kg/s]", "N [rad/s]",
+  std::printf("%10s %9s %10s %10s %11s %14s %10s %16s\n", "load [g]", "position", "p_ic [kPa]", "m [kg/s]", "N [rad/s]",
               "f_turb [rad/s]", "error", "f_turb^-1(N)");
   const plant::EngineInput ambient;
   std::vector<double> loads{0.0};
@@ -172,7 +172,7 @@ int print_compensator_error(const plant::MeanValueEngine& engine, const BoostSte
         std::printf("%10.2f", load * 1e3);
       else
         std::printf("%10s", "wide open");
-      std::printf(" %9.2f %10.1f %10.4f %11.0f %13.0f %+10.0f %16.3f\n", p.wastegate, p.boost_pressure / 1e3,
+      std::printf(" %9.2f %10.1f %10.4f %11.0f %14.0f %+10.0f %16.3f\n", p.wastegate, p.boost_pressure / 1e3,
                   p.air_flow, p.turbo_speed, model, model - p.turbo_speed, back);
     }
   return 0;

@@ -1,6 +1,7 @@
-// The composed controller the cascade and safety tests share: the thesis' cascade (zero-slope
+// The composed controllers the cascade and safety tests share: the thesis' cascade (zero-slope
 // set point, conditional integrator, empirical compensator) designed from round-number models,
-// and the ECU signals of one operating point.
+// the same cascade with the physical set point (4.13) and its speed written out, and the ECU
+// signals of one operating point.
 #pragma once
 
 #include "spool/cascade/boost_controller.hpp"
@@ -54,7 +55,8 @@ ThesisController<T> thesis_controller() {
 }
 
 /// The same cascade with the physical set point (4.13) of `physical_law`, which reads the air-flow request.
-template <class T> using PhysicalController = BoostController<PhysicalSetpoint<T>, ConditionalIntegrator<T>, EmpiricalCompensator<T>>;
+template <class T>
+using PhysicalController = BoostController<PhysicalSetpoint<T>, ConditionalIntegrator<T>, EmpiricalCompensator<T>>;
 
 template <class T>
 PhysicalController<T> physical_controller() {

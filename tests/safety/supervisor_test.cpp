@@ -285,9 +285,9 @@ TEMPLATE_TEST_CASE("a request cut to the overboost release level cuts the air-fl
   using T = TestType;
   auto o = options();  // overboost release 200 kPa
   o.surge_limit = false;
-  auto c = design_supervised_boost_controller<SupervisedBoostController<PhysicalController<T>>>(physical_controller<T>(), map_for_tests(),
-                                                                                                 plant_models, o)
-               .value();
+  using Physical = SupervisedBoostController<PhysicalController<T>>;
+  auto c =
+      design_supervised_boost_controller<Physical>(physical_controller<T>(), map_for_tests(), plant_models, o).value();
   // every pair of readings is f1's own at the measured flow, so that the plausibility check passes
   auto at = [](double p_ref, double m_request, double p, double raw) {
     auto s = signals<T>(p_ref, p, physical_speed(p, 0.1), raw);
@@ -311,12 +311,43 @@ TEMPLATE_TEST_CASE("a request cut to the overboost release level cuts the air-fl
     }
     return ff;
   };
-  // 400 kPa cut to 200 kPa: f1 at 200 kPa and 0.2 * 200 / 400 = 0.1 kg/s, not at 0.2
-  const double cut = feedforward(400e3, 0.2, FaultStatus::request_limited);
-  CHECK(cut == Approx(physical_speed(200e3, 0.1)).epsilon(tolerance));
-  CHECK(std::abs(cut - physical_speed(200e3, 0.2)) > 0.05 * cut);  // 8 856 against 9 620 rad/s
+  // 400 kPa cut to 200 kPa: f1 at 200 kPa and 0.3 * 200 / 400 = 0.15 kg/s, neither at the
+  // request's 0.3 nor at the measured and achievable 0.1
+  const double cut = feedforward(400e3, 0.3, FaultStatus::request_limited);
+  CHECK(cut == Approx(physical_speed(200e3, 0.15)).epsilon(tolerance));
+  CHECK(std::abs(cut - physical_speed(200e3, 0.3)) > 0.1 * cut);   // 9 101 against 11 188 rad/s
+  CHECK(std::abs(cut - physical_speed(200e3, 0.1)) > 0.02 * cut);  // and against 8 854
   // a request the supervisor serves keeps its flow
   CHECK(feedforward(180e3, 0.12, 0) == Approx(physical_speed(180e3, 0.12)).epsilon(tolerance));
+
+  // the boost-feedback fallback's f1 reads the cut flow too. Entered at a served request, the
+  // fallback then gets a cut one: two requests whose flows scale to the same 0.1 kg/s at 200 kPa
+  // (300 kPa at 0.15, 400 kPa at 0.2) move the wastegate alike, one that scales to 0.1667 kg/s
+  // (240 kPa at 0.2) does not
+  const auto running = c;
+  const auto running_actuator = actuator;
+  auto fallback_after_cut = [&](double p_ref, double m_request) {
+    auto f = running;
+    auto a = running_actuator;
+    auto dropped = [&](double p, double m) {
+      auto s = at(p, m, 190e3, a.sensor());
+      s.turbo_speed = units::AngularVelocity<T>::from_value(T(0));
+      return s;
+    };
+    for (int j = 0; j < 40; ++j) a.step(static_cast<double>(f.step(dropped(180e3, 0.12)).duty), 1e-3);
+    T u{};
+    for (int j = 0; j < 30; ++j) {
+      const auto y = f.step(dropped(p_ref, m_request));
+      a.step(static_cast<double>(y.duty), 1e-3);
+      REQUIRE((y.status & FaultStatus::fallback_boost_feedback));
+      REQUIRE((y.status & FaultStatus::request_limited));
+      u = y.wastegate_request.value();
+    }
+    return static_cast<double>(u);
+  };
+  const double same_flow = fallback_after_cut(300e3, 0.15);
+  CHECK(fallback_after_cut(400e3, 0.2) == Approx(same_flow).epsilon(std::is_same_v<T, float> ? 1e-5 : 1e-12));
+  CHECK(std::abs(fallback_after_cut(240e3, 0.2) - same_flow) > 1e-3);
 }
 
 TEMPLATE_TEST_CASE("the supervised controller stays within its limits for any input, without allocating",

@@ -167,9 +167,10 @@ class SupervisedBoostController {
       fallback_running_ = false;
     } else if (!speed_used) {
       f |= FaultStatus::fallback_boost_feedback;
-      const CompensatorInput<T> op = Controller::compensator_input(s);
+      const CompensatorInput<T> op = Controller::compensator_input(limited);
       const auto& f_turb = controller_.speed_loop().compensator();
-      const SetpointInput<T> request{limited.boost_pressure_request, limited.air_flow_request, s.ambient_pressure, s.ambient_temperature};
+      const SetpointInput<T> request{limited.boost_pressure_request, limited.air_flow_request, s.ambient_pressure,
+                                     s.ambient_temperature};
       const bool entering = !fallback_running_, slow = controller_.slow_loops_due();
       // f1 once per step it is needed: on entry and when the slow loops run
       const T ff = entering || slow ? c_.fallback_setpoint.step(request).turbo_speed.value() : T(0);
@@ -232,13 +233,15 @@ class SupervisedBoostController {
   [[nodiscard]] const Coefficients& coefficients() const noexcept { return c_; }
 
  private:
-  /// The air-flow request f1 reads (m_c,SP, the flow at the requested boost) follows a cut of
-  /// the boost request: scaled by p_lim / p_req, the flow the cylinders take at the lower boost
-  /// with a constant volumetric efficiency and charge temperature at wide-open throttle. Where
-  /// the throttle holds a smaller charge the true flow stays the request, and the scaled one is
-  /// low: f1 then asks for less speed than the cut boost needs, never more. The achievable flow
-  /// f_turb^-1 reads is what the engine breathes now, and is left as it is: lowering it would
-  /// make f_turb^-1 close the wastegate further for the same speed.
+  /// The air-flow request f1 reads (m_c,SP, the flow at the requested boost) follows a cut of a
+  /// finite boost request: scaled by p_lim / p_req, the flow the cylinders take at the lower
+  /// boost with a constant volumetric efficiency and charge temperature at wide-open throttle.
+  /// Where the throttle holds a smaller charge the true flow stays the request and the scaled one
+  /// is low; on the speed lines' choke side, where f1's speed rises with the flow, f1 then asks
+  /// for less speed than the cut boost needs, not more. The achievable flow, what the engine
+  /// breathes now, is left as it is: lowered, it would make f_turb^-1 close the wastegate
+  /// further for the same speed. A controller whose f_turb reads the request
+  /// (CompensatorAirFlow::requested) reads the cut one, the fallback's f_turb with it.
   static void limit_air_flow_request(input& limited, T requested) noexcept {
     const T cut = limited.boost_pressure_request.value();
     if (!(cut < requested) || !(cut > T(0)) || !std::isfinite(requested)) return;
