@@ -11,8 +11,9 @@ Each step is LOAD:FROM:TO at --rpm, the load in g/rev (0: wide-open throttle) an
 kPa; the options after "--" go to every boost_step run (a tuning, --all, --setpoint ...), whose
 traces go to one directory per step under --out. --held-3000 adds the nine held-air-mass steps
 at 3000 rpm of the docs' table, --wot-3000 ten wide-open ones there. --csv checks the rows of the
-sweep's CSV instead, on its figures: t90 and the limit's t90 to 1 ms, so a t90 / limit within a
-few thousandths of 1.15 is to be decided by a run.
+sweep's CSV instead: its t90 and the limit's are whole milliseconds of the 1 ms trace, written
+exactly, so t90 / limit is the run's; the fractions have six decimals and the steady-state error
+two (in kPa).
 
 The goals, per cascade (the baseline is listed without a verdict):
   t90 at most 1.15 times the physical limit's, and at most 1.0 s at 3000 rpm;
