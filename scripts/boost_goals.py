@@ -12,8 +12,8 @@ kPa; the options after "--" go to every boost_step run (a tuning, --all, --setpo
 traces go to one directory per step under --out. --held-3000 adds the nine held-air-mass steps
 at 3000 rpm of the docs' table, --wot-3000 ten wide-open ones there. --csv checks the rows of the
 sweep's CSV instead: its t90 and the limit's are whole milliseconds of the 1 ms trace, written
-exactly, so t90 / limit is the run's; the fractions have six decimals and the steady-state error
-two (in kPa).
+exactly, so t90 / limit is the run's; the fractions and the settling time have six decimals,
+the steady-state error two (in kPa).
 
 The goals, per cascade (the baseline is listed without a verdict):
   t90 at most 1.15 times the physical limit's, and at most 1.0 s at 3000 rpm;
@@ -56,13 +56,13 @@ def missed(rpm, ratio, t90, overshoot, settling, sse_kpa, oscillation):
 
 
 def percent(v):
-    return "  n/a" if v is None else f"{100 * v:4.1f}"
+    return " n/a" if v is None else f"{100 * v:4.1f}"
 
 
 def line(rpm, load, a, b, name, figures, counts):
     ratio, t90, overshoot, settling, sse, osc = figures
     step = f"{rpm:.0f} rpm, {'wide open' if load == 0 else f'{load:.2f} g/rev'}, {a:.0f} -> {b:.0f} kPa"
-    shown = "never" if ratio is None else f"{ratio:.3f}"
+    shown = f"{ratio:.3f}" if ratio is not None else "never" if t90 is None else "n/a"
     head = f"{step:36s} {name:44s} t90/limit {shown:>6s}, overshoot {percent(overshoot)} %, settling " + \
            ("  -  " if settling is None else f"{settling:5.3f}") + " s"
     if name.startswith("baseline"):
@@ -99,13 +99,15 @@ def number(v):
     """A finite figure, or None (an empty, nan or inf field)."""
     try:
         x = float(v)
-    except ValueError:
+    except (TypeError, ValueError):
         return None
     return x if math.isfinite(x) else None
 
 
 def from_csv(path, counts):
-    for r in csv.DictReader(open(path, newline="")):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    for r in rows:
         t90, limit = number(r["t90_s"]), number(r["limit_t90_s"])
         ratio = t90 / limit if t90 is not None and limit else None
         figures = (ratio, t90, number(r["overshoot"]), number(r["settling_after_t90_s"]),

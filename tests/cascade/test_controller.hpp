@@ -54,17 +54,20 @@ ThesisController<T> thesis_controller() {
   return design_boost_controller<ThesisController<T>>(zero_slope<T>(), comp, m, t).value().controller;
 }
 
-/// The same cascade with the physical set point (4.13) of `physical_law`, which reads the air-flow request.
-template <class T>
-using PhysicalController = BoostController<PhysicalSetpoint<T>, ConditionalIntegrator<T>, EmpiricalCompensator<T>>;
+/// The same cascade with the physical set point (4.13) of `physical_law`, which reads the air-flow
+/// request, and f_turb at the flow `Flow` chooses.
+template <class T, CompensatorAirFlow Flow = CompensatorAirFlow::achievable>
+using PhysicalController = BoostController<PhysicalSetpoint<T>, ConditionalIntegrator<T>, EmpiricalCompensator<T>,
+                                           WastegateServo<T>, 10, EcuSignals<T>,
+                                           SpeedLoopStructure::reference_feedforward, Flow>;
 
-template <class T>
-PhysicalController<T> physical_controller() {
+template <class T, CompensatorAirFlow Flow = CompensatorAirFlow::achievable>
+PhysicalController<T, Flow> physical_controller() {
   BoostTuning t;
   t.speed_ceiling = units::rad_per_s(ceiling);
   auto comp = design_empirical_compensator<T>(test::empirical_compensator).value();
   const PhysicalSetpoint<T> f1(physical_law, units::rad_per_s(ceiling));
-  return design_boost_controller<PhysicalController<T>>(f1, comp, plant_models, t).value().controller;
+  return design_boost_controller<PhysicalController<T, Flow>>(f1, comp, plant_models, t).value().controller;
 }
 
 template <class T>

@@ -280,31 +280,77 @@ TEMPLATE_TEST_CASE("both sensors lost, overspeed and overboost each open the was
   }
 }
 
+namespace {
+// every pair of readings is f1's own at the measured flow, so that the plausibility check passes
+template <class T>
+EcuSignals<T> at_cut(double p_ref, double m_request, double p, double raw) {
+  auto s = signals<T>(p_ref, p, physical_speed(p, 0.1), raw);
+  s.air_flow = units::MassFlow<T>::from_value(T(0.1));
+  s.air_flow_request = units::MassFlow<T>::from_value(T(m_request));
+  s.air_flow_achievable = units::MassFlow<T>::from_value(T(0.1));
+  return s;
+}
+
+/// The physical cascade (f_turb at `Flow`) supervised, the request cut to 200 kPa (no surge
+/// limit), its servo running on `actuator`.
+template <class T, CompensatorAirFlow Flow>
+auto supervised_physical(plant::ElectricActuator& actuator) {
+  auto o = options();  // overboost release 200 kPa
+  o.surge_limit = false;
+  using S = SupervisedBoostController<PhysicalController<T, Flow>>;
+  auto c =
+      design_supervised_boost_controller<S>(physical_controller<T, Flow>(), map_for_tests(), plant_models, o).value();
+  for (long k = 0; k < 10000 && c.servo().mode() == ServoMode::searching; ++k)
+    actuator.step(static_cast<double>(c.step(at_cut<T>(150e3, 0.1, 150e3, actuator.sensor())).duty), 1e-3);
+  REQUIRE(c.servo().mode() == ServoMode::running);
+  return c;
+}
+
+/// The wastegate request of the boost-feedback fallback 30 steps after the request steps from a
+/// served one (180 kPa at 0.12 kg/s, at which the fallback was entered) to a cut one.
+template <class S>
+double fallback_after_cut(S c, plant::ElectricActuator a, double p_ref, double m_request) {
+  using T = typename S::scalar;
+  auto dropped = [&](double p, double m) {
+    auto s = at_cut<T>(p, m, 190e3, a.sensor());
+    s.turbo_speed = units::AngularVelocity<T>::from_value(T(0));
+    return s;
+  };
+  for (int j = 0; j < 40; ++j) a.step(static_cast<double>(c.step(dropped(180e3, 0.12)).duty), 1e-3);
+  T u{};
+  for (int j = 0; j < 30; ++j) {
+    const auto y = c.step(dropped(p_ref, m_request));
+    a.step(static_cast<double>(y.duty), 1e-3);
+    REQUIRE((y.status & FaultStatus::fallback_boost_feedback));
+    REQUIRE((y.status & FaultStatus::request_limited));
+    u = y.wastegate_request.value();
+  }
+  return static_cast<double>(u);
+}
+
+/// Two requests whose flows cut to the same 0.1 kg/s at 200 kPa (300 kPa at 0.15, 400 kPa at
+/// 0.2) move the fallback's wastegate alike; one that cuts to 0.1667 kg/s (240 kPa at 0.2) does not.
+template <class S>
+void check_fallback_reads_the_cut_flow(const S& c, const plant::ElectricActuator& a) {
+  using T = typename S::scalar;
+  const double same_flow = fallback_after_cut(c, a, 300e3, 0.15);
+  CHECK(fallback_after_cut(c, a, 400e3, 0.2) == Approx(same_flow).epsilon(std::is_same_v<T, float> ? 1e-5 : 1e-12));
+  CHECK(std::abs(fallback_after_cut(c, a, 240e3, 0.2) - same_flow) > 1e-3);
+}
+}  // namespace
+
 TEMPLATE_TEST_CASE("a request cut to the overboost release level cuts the air-flow request f1 reads in proportion",
                    "[safety][supervisor][air_flow]", float, double) {
   using T = TestType;
-  auto o = options();  // overboost release 200 kPa
-  o.surge_limit = false;
-  using Physical = SupervisedBoostController<PhysicalController<T>>;
-  auto c =
-      design_supervised_boost_controller<Physical>(physical_controller<T>(), map_for_tests(), plant_models, o).value();
-  // every pair of readings is f1's own at the measured flow, so that the plausibility check passes
-  auto at = [](double p_ref, double m_request, double p, double raw) {
-    auto s = signals<T>(p_ref, p, physical_speed(p, 0.1), raw);
-    s.air_flow = units::MassFlow<T>::from_value(T(0.1));
-    s.air_flow_request = units::MassFlow<T>::from_value(T(m_request));
-    s.air_flow_achievable = units::MassFlow<T>::from_value(T(0.1));
-    return s;
-  };
   plant::ElectricActuator actuator;
-  for (long k = 0; k < 10000 && c.servo().mode() == ServoMode::searching; ++k)
-    actuator.step(static_cast<double>(c.step(at(150e3, 0.1, 150e3, actuator.sensor())).duty), 1e-3);
-  REQUIRE(c.servo().mode() == ServoMode::running);
+  auto c = supervised_physical<T, CompensatorAirFlow::achievable>(actuator);
+  const auto running = c;
+  const auto running_actuator = actuator;
   const double tolerance = std::is_same_v<T, float> ? 1e-5 : 1e-12;
   auto feedforward = [&](double p_ref, double m_request, std::uint32_t status) {
     double ff = NAN;
     for (int j = 0; j < 10; ++j) {
-      const auto y = c.step(at(p_ref, m_request, 190e3, actuator.sensor()));
+      const auto y = c.step(at_cut<T>(p_ref, m_request, 190e3, actuator.sensor()));
       actuator.step(static_cast<double>(y.duty), 1e-3);
       CHECK(y.status == status);
       if (c.controller().slow_loops_ran()) ff = static_cast<double>(y.turbo_speed_feedforward.value());
@@ -320,34 +366,14 @@ TEMPLATE_TEST_CASE("a request cut to the overboost release level cuts the air-fl
   // a request the supervisor serves keeps its flow
   CHECK(feedforward(180e3, 0.12, 0) == Approx(physical_speed(180e3, 0.12)).epsilon(tolerance));
 
-  // the boost-feedback fallback's f1 reads the cut flow too. Entered at a served request, the
-  // fallback then gets a cut one: two requests whose flows scale to the same 0.1 kg/s at 200 kPa
-  // (300 kPa at 0.15, 400 kPa at 0.2) move the wastegate alike, one that scales to 0.1667 kg/s
-  // (240 kPa at 0.2) does not
-  const auto running = c;
-  const auto running_actuator = actuator;
-  auto fallback_after_cut = [&](double p_ref, double m_request) {
-    auto f = running;
-    auto a = running_actuator;
-    auto dropped = [&](double p, double m) {
-      auto s = at(p, m, 190e3, a.sensor());
-      s.turbo_speed = units::AngularVelocity<T>::from_value(T(0));
-      return s;
-    };
-    for (int j = 0; j < 40; ++j) a.step(static_cast<double>(f.step(dropped(180e3, 0.12)).duty), 1e-3);
-    T u{};
-    for (int j = 0; j < 30; ++j) {
-      const auto y = f.step(dropped(p_ref, m_request));
-      a.step(static_cast<double>(y.duty), 1e-3);
-      REQUIRE((y.status & FaultStatus::fallback_boost_feedback));
-      REQUIRE((y.status & FaultStatus::request_limited));
-      u = y.wastegate_request.value();
-    }
-    return static_cast<double>(u);
-  };
-  const double same_flow = fallback_after_cut(300e3, 0.15);
-  CHECK(fallback_after_cut(400e3, 0.2) == Approx(same_flow).epsilon(std::is_same_v<T, float> ? 1e-5 : 1e-12));
-  CHECK(std::abs(fallback_after_cut(240e3, 0.2) - same_flow) > 1e-3);
+  // the boost-feedback fallback's f1 reads the cut flow too, entered at a served request and then
+  // given a cut one
+  check_fallback_reads_the_cut_flow(running, running_actuator);
+  // with f_turb at the request, the fallback's f_turb and its inverse read the cut flow as well,
+  // as the cascade's do (uncut, the two requests' f_turb would read 0.15 and 0.2)
+  plant::ElectricActuator requested_actuator;
+  const auto requested = supervised_physical<T, CompensatorAirFlow::requested>(requested_actuator);
+  check_fallback_reads_the_cut_flow(requested, requested_actuator);
 }
 
 TEMPLATE_TEST_CASE("the supervised controller stays within its limits for any input, without allocating",
