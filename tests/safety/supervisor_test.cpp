@@ -283,20 +283,20 @@ TEMPLATE_TEST_CASE("both sensors lost, overspeed and overboost each open the was
 namespace {
 // every pair of readings is f1's own at the measured flow, so that the plausibility check passes
 template <class T>
-EcuSignals<T> at_cut(double p_ref, double m_request, double p, double raw) {
-  auto s = signals<T>(p_ref, p, physical_speed(p, 0.1), raw);
-  s.air_flow = units::MassFlow<T>::from_value(T(0.1));
+EcuSignals<T> at_cut(double p_ref, double m_request, double p, double raw, double m_measured = 0.1) {
+  auto s = signals<T>(p_ref, p, physical_speed(p, m_measured), raw);
+  s.air_flow = units::MassFlow<T>::from_value(T(m_measured));
   s.air_flow_request = units::MassFlow<T>::from_value(T(m_request));
-  s.air_flow_achievable = units::MassFlow<T>::from_value(T(0.1));
+  s.air_flow_achievable = units::MassFlow<T>::from_value(T(m_measured));
   return s;
 }
 
-/// The physical cascade (f_turb at `Flow`) supervised, the request cut to 200 kPa (no surge
-/// limit), its servo running on `actuator`.
+/// The physical cascade (f_turb at `Flow`) supervised, the request cut to 200 kPa (and, with
+/// `surge`, to the surge margin of map_for_tests()), its servo running on `actuator`.
 template <class T, CompensatorAirFlow Flow>
-auto supervised_physical(plant::ElectricActuator& actuator) {
+auto supervised_physical(plant::ElectricActuator& actuator, bool surge = false) {
   auto o = options();  // overboost release 200 kPa
-  o.surge_limit = false;
+  o.surge_limit = surge;
   using S = SupervisedBoostController<PhysicalController<T, Flow>>;
   auto c =
       design_supervised_boost_controller<S>(physical_controller<T, Flow>(), map_for_tests(), plant_models, o).value();
@@ -365,6 +365,25 @@ TEMPLATE_TEST_CASE("a request cut to the overboost release level cuts the air-fl
   CHECK(std::abs(cut - physical_speed(200e3, 0.1)) > 0.02 * cut);  // and against 8 854
   // a request the supervisor serves keeps its flow
   CHECK(feedforward(180e3, 0.12, 0) == Approx(physical_speed(180e3, 0.12)).epsilon(tolerance));
+
+  // the surge margin's cut too: at a measured 0.08 kg/s the limit is 181.7 kPa (below the
+  // overboost release level; the test above on the thesis' cascade), so 300 kPa at 0.3 kg/s
+  // gives f1 at the limit and 0.3 p_lim / 300 kPa
+  {
+    plant::ElectricActuator surge_actuator;
+    auto surge = supervised_physical<T, CompensatorAirFlow::achievable>(surge_actuator, true);
+    double ff = NAN, p_lim = NAN;
+    for (int j = 0; j < 10; ++j) {
+      const auto y = surge.step(at_cut<T>(300e3, 0.3, 175e3, surge_actuator.sensor(), 0.08));
+      surge_actuator.step(static_cast<double>(y.duty), 1e-3);
+      CHECK(y.status == FaultStatus::surge_limited);
+      p_lim = static_cast<double>(y.limited_boost_request.value());
+      if (surge.controller().slow_loops_ran()) ff = static_cast<double>(y.turbo_speed_feedforward.value());
+    }
+    REQUIRE(p_lim == Approx(181.7e3).epsilon(1e-3));
+    CHECK(ff == Approx(physical_speed(p_lim, 0.3 * p_lim / 300e3)).epsilon(tolerance));
+    CHECK(std::abs(ff - physical_speed(p_lim, 0.3)) > 0.1 * ff);
+  }
 
   // the boost-feedback fallback's f1 reads the cut flow too, entered at a served request and then
   // given a cut one
