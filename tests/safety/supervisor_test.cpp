@@ -27,14 +27,19 @@ static_assert(std::is_trivially_copyable_v<Supervised<float>>);
 // 150 kPa from 100 kPa at 0.08 kg/s: f1 = 20000 sqrt(0.5 / 2) = 10000 rad/s, a plausible pair
 constexpr double p_request = 150e3, p_boost = 150e3, n_turbo = 10000.0;
 
-/// Steps `c` on the actuator model through the servo's start-up search.
-template <class C>
-void start(C& c, plant::ElectricActuator& actuator) {
+/// Steps `c` on the actuator model through the servo's start-up search, the signals `at(raw
+/// position reading)` (by default the plausible pair of the zero-slope set point above).
+template <class C, class At>
+void start(C& c, plant::ElectricActuator& actuator, At at) {
   for (long k = 0; k < 10000 && c.servo().mode() == ServoMode::searching; ++k) {
-    const auto y = c.step(signals<typename C::scalar>(p_request, p_boost, n_turbo, actuator.sensor()));
+    const auto y = c.step(at(actuator.sensor()));
     actuator.step(static_cast<double>(y.duty), 1e-3);
   }
   REQUIRE(c.servo().mode() == ServoMode::running);
+}
+template <class C>
+void start(C& c, plant::ElectricActuator& actuator) {
+  start(c, actuator, [](double raw) { return signals<typename C::scalar>(p_request, p_boost, n_turbo, raw); });
 }
 
 template <class T>
@@ -300,10 +305,27 @@ auto supervised_physical(plant::ElectricActuator& actuator, bool surge = false) 
   using S = SupervisedBoostController<PhysicalController<T, Flow>>;
   auto c =
       design_supervised_boost_controller<S>(physical_controller<T, Flow>(), map_for_tests(), plant_models, o).value();
-  for (long k = 0; k < 10000 && c.servo().mode() == ServoMode::searching; ++k)
-    actuator.step(static_cast<double>(c.step(at_cut<T>(150e3, 0.1, 150e3, actuator.sensor())).duty), 1e-3);
-  REQUIRE(c.servo().mode() == ServoMode::running);
+  start(c, actuator, [](double raw) { return at_cut<T>(150e3, 0.1, 150e3, raw); });
   return c;
+}
+
+/// f1's turbo speed on the last of ten steps that run the slow loops at the given request, with
+/// p_ic at `p`, and the request the supervisor gave the loops; every step's status must be `status`.
+struct Served {
+  double feedforward, limited_request;
+};
+template <class S>
+Served serve(S& c, plant::ElectricActuator& a, double p_ref, double m_request, double p, double m_measured,
+             std::uint32_t status) {
+  Served r{NAN, NAN};
+  for (int j = 0; j < 10; ++j) {
+    const auto y = c.step(at_cut<typename S::scalar>(p_ref, m_request, p, a.sensor(), m_measured));
+    a.step(static_cast<double>(y.duty), 1e-3);
+    CHECK(y.status == status);
+    r.limited_request = static_cast<double>(y.limited_boost_request.value());
+    if (c.controller().slow_loops_ran()) r.feedforward = static_cast<double>(y.turbo_speed_feedforward.value());
+  }
+  return r;
 }
 
 /// The wastegate request of the boost-feedback fallback 30 steps after the request steps from a
@@ -348,14 +370,7 @@ TEMPLATE_TEST_CASE("a request cut to the overboost release level cuts the air-fl
   const auto running_actuator = actuator;
   const double tolerance = std::is_same_v<T, float> ? 1e-5 : 1e-12;
   auto feedforward = [&](double p_ref, double m_request, std::uint32_t status) {
-    double ff = NAN;
-    for (int j = 0; j < 10; ++j) {
-      const auto y = c.step(at_cut<T>(p_ref, m_request, 190e3, actuator.sensor()));
-      actuator.step(static_cast<double>(y.duty), 1e-3);
-      CHECK(y.status == status);
-      if (c.controller().slow_loops_ran()) ff = static_cast<double>(y.turbo_speed_feedforward.value());
-    }
-    return ff;
+    return serve(c, actuator, p_ref, m_request, 190e3, 0.1, status).feedforward;
   };
   // 400 kPa cut to 200 kPa: f1 at 200 kPa and 0.3 * 200 / 400 = 0.15 kg/s, neither at the
   // request's 0.3 nor at the measured and achievable 0.1
@@ -372,14 +387,7 @@ TEMPLATE_TEST_CASE("a request cut to the overboost release level cuts the air-fl
   {
     plant::ElectricActuator surge_actuator;
     auto surge = supervised_physical<T, CompensatorAirFlow::achievable>(surge_actuator, true);
-    double ff = NAN, p_lim = NAN;
-    for (int j = 0; j < 10; ++j) {
-      const auto y = surge.step(at_cut<T>(300e3, 0.3, 175e3, surge_actuator.sensor(), 0.08));
-      surge_actuator.step(static_cast<double>(y.duty), 1e-3);
-      CHECK(y.status == FaultStatus::surge_limited);
-      p_lim = static_cast<double>(y.limited_boost_request.value());
-      if (surge.controller().slow_loops_ran()) ff = static_cast<double>(y.turbo_speed_feedforward.value());
-    }
+    const auto [ff, p_lim] = serve(surge, surge_actuator, 300e3, 0.3, 175e3, 0.08, FaultStatus::surge_limited);
     REQUIRE(p_lim == Approx(181.7e3).epsilon(1e-3));
     CHECK(ff == Approx(physical_speed(p_lim, 0.3 * p_lim / 300e3)).epsilon(tolerance));
     CHECK(std::abs(ff - physical_speed(p_lim, 0.3)) > 0.1 * ff);
