@@ -24,15 +24,10 @@ using namespace spool::test;
 namespace {
 template <class T> using Imc = Pid<T, units::si::pressure, units::si::angular_velocity>;
 
-/// Steps `c` on the actuator model through the servo's start-up search, which must end running.
+/// The servo's start-up search on the actuator model, which must end running.
 template <class C>
-void finish_search(C& c, plant::ElectricActuator& actuator) {
-  using T = typename C::scalar;
-  for (long k = 0; k < 10000 && c.servo().mode() == ServoMode::searching; ++k) {
-    const auto y = c.step(signals<T>(180e3, 120e3, 8000.0, actuator.sensor()));
-    actuator.step(static_cast<double>(y.duty), 1e-3);
-  }
-  REQUIRE(c.servo().mode() == ServoMode::running);
+void search(C& c, plant::ElectricActuator& actuator) {
+  REQUIRE(finish_search(c, actuator, [](double raw) { return signals<typename C::scalar>(180e3, 120e3, 8000.0, raw); }));
 }
 
 // Swapping a method is a change of one type; each composition is a block and a plain value.
@@ -168,7 +163,7 @@ TEMPLATE_TEST_CASE("f_turb^-1 runs at the achievable air flow by default, at the
   };
   auto run = [&](auto& c) {
     plant::ElectricActuator actuator;
-    finish_search(c, actuator);
+    search(c, actuator);
     typename std::remove_cvref_t<decltype(c)>::output y{};
     for (int j = 0; j < 25; ++j) {
       y = c.step(with_flows(signals<T>(180e3, 175e3, 12500.0, actuator.sensor())));
@@ -198,7 +193,7 @@ TEMPLATE_TEST_CASE("f_turb^-1 runs at the achievable air flow by default, at the
   // the three flows equal: every choice commands the same
   auto same = [&](auto c) {
     plant::ElectricActuator actuator;
-    finish_search(c, actuator);
+    search(c, actuator);
     T u = 0;
     for (int j = 0; j < 25; ++j) {
       const auto y = c.step(signals<T>(180e3, 175e3, 12500.0, actuator.sensor()));
@@ -217,7 +212,7 @@ TEMPLATE_TEST_CASE("f1 reads the air flow at the requested boost, not the achiev
   using T = TestType;
   auto c = physical_controller<T>();
   plant::ElectricActuator actuator;
-  finish_search(c, actuator);
+  search(c, actuator);
   auto s = signals<T>(180e3, 150e3, 12500.0, actuator.sensor());
   s.air_flow_request = units::MassFlow<T>::from_value(T(0.16));
   s.air_flow_achievable = units::MassFlow<T>::from_value(T(0.08));
@@ -239,7 +234,7 @@ TEMPLATE_TEST_CASE("the composed controller steps without allocating and stays i
   using T = TestType;
   auto c = thesis_controller<T>();
   plant::ElectricActuator actuator;
-  finish_search(c, actuator);
+  search(c, actuator);
   const auto hostile = test::hostile_values<T>();
   const auto random = test::uniform_sequence(4000, -2.0, 3.0, 11);
   test::AllocationGuard guard;

@@ -1,12 +1,13 @@
 // The composed controllers the cascade and safety tests share: the thesis' cascade (zero-slope
 // set point, conditional integrator, empirical compensator) designed from round-number models,
-// the same cascade with the physical set point (4.13) and its speed written out, and the ECU
-// signals of one operating point.
+// the same cascade with the physical set point (4.13) and its speed written out, the ECU signals
+// of one operating point, and the servo's start-up search run on the actuator model.
 #pragma once
 
 #include "spool/cascade/boost_controller.hpp"
 #include "spool/cascade/design_boost_controller.hpp"
 #include "spool/compensator/empirical_compensator.hpp"
+#include "spool/plant/electric_actuator.hpp"
 #include "spool/setpoint/physical_setpoint.hpp"
 #include "spool/setpoint/zero_slope_setpoint.hpp"
 #include "spool/turbo/gas.hpp"
@@ -85,6 +86,17 @@ EcuSignals<T> signals(double p_ref, double p, double n_t, double raw) {
   s.wastegate_raw_position = T(raw);
   s.engine_speed = units::AngularVelocity<T>::from_value(T(314.0));
   return s;
+}
+
+/// Steps `c` on the actuator model through the servo's start-up search (at most 10 s), each step
+/// on the signals `at(raw position reading)`; true once the servo runs.
+template <class C, class At>
+bool finish_search(C& c, plant::ElectricActuator& actuator, At at) {
+  for (long k = 0; k < 10000 && c.servo().mode() == ServoMode::searching; ++k) {
+    const auto y = c.step(at(actuator.sensor()));
+    actuator.step(static_cast<double>(y.duty), 1e-3);
+  }
+  return c.servo().mode() == ServoMode::running;
 }
 
 }  // namespace spool::test

@@ -34,11 +34,8 @@ Starts make_starts() {
   Starts s{{*designed, *designed, *designed}};
   plant::ElectricActuator actuator;
   auto& running = s.controllers[1];
-  for (int k = 0; k < 10000 && running.servo().mode() == ServoMode::searching; ++k) {
-    const auto y = running.step(test::signals<T>(150e3, 150e3, 10000.0, actuator.sensor()));
-    actuator.step(static_cast<double>(y.duty), 1e-3);
-  }
-  if (running.servo().mode() != ServoMode::running) std::abort();
+  if (!test::finish_search(running, actuator, [](double raw) { return test::signals<T>(150e3, 150e3, 10000.0, raw); }))
+    std::abort();
   s.controllers[2] = running;
   for (int k = 0; k < 100; ++k) {
     const auto y = s.controllers[2].step(test::signals<T>(150e3, 150e3, 0.0, actuator.sensor()));

@@ -27,15 +27,11 @@ static_assert(std::is_trivially_copyable_v<Supervised<float>>);
 // 150 kPa from 100 kPa at 0.08 kg/s: f1 = 20000 sqrt(0.5 / 2) = 10000 rad/s, a plausible pair
 constexpr double p_request = 150e3, p_boost = 150e3, n_turbo = 10000.0;
 
-/// Steps `c` on the actuator model through the servo's start-up search, the signals `at(raw
-/// position reading)` (by default the plausible pair of the zero-slope set point above).
+/// The servo's start-up search on the actuator model, which must end running, on the signals
+/// `at(raw position reading)` (by default the plausible pair of the zero-slope set point above).
 template <class C, class At>
 void start(C& c, plant::ElectricActuator& actuator, At at) {
-  for (long k = 0; k < 10000 && c.servo().mode() == ServoMode::searching; ++k) {
-    const auto y = c.step(at(actuator.sensor()));
-    actuator.step(static_cast<double>(y.duty), 1e-3);
-  }
-  REQUIRE(c.servo().mode() == ServoMode::running);
+  REQUIRE(finish_search(c, actuator, at));
 }
 template <class C>
 void start(C& c, plant::ElectricActuator& actuator) {
