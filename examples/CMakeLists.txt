@@ -62,6 +62,21 @@ if(SPOOL_BUILD_TESTS)
   set(row "+0\\.00 +[0-9.]+ +0\\.[0-9]+ +[0-9]+ +[0-9]+ +[-+][0-9]+ +0\\.[0-9]+")
   set_tests_properties(example.boost_step_compensator_error PROPERTIES
                        PASS_REGULAR_EXPRESSION "wide open ${row}.* 1\\.59 ${row}" LABELS "example;sweep")
+  # the physical compensator (4.28)-(4.32) in its place: its speed at the shut end of the 3000 rpm
+  # wide-open line within 1000 rad/s of the engine's (the empirical one is 5700 rad/s high
+  # there), and the step run with it
+  add_test(NAME example.boost_step_compensator_error_physical
+           COMMAND boost_step --rpm 3000 --load 1.59 --compensator-error --compensator physical)
+  set(near "+0\\.00 +[0-9.]+ +0\\.[0-9]+ +[0-9]+ +[0-9]+ +[-+][0-9]?[0-9]?[0-9] +0\\.[0-9]+")
+  set_tests_properties(example.boost_step_compensator_error_physical PROPERTIES
+                       PASS_REGULAR_EXPRESSION "^physical compensator .*wide open ${near}.* 1\\.59 ${near}"
+                       LABELS "example;sweep")
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/physical_compensator)
+  add_test(NAME example.boost_step_physical_compensator
+           COMMAND boost_step --compensator physical --json --out ${CMAKE_CURRENT_BINARY_DIR}/physical_compensator)
+  set_tests_properties(example.boost_step_physical_compensator PROPERTIES
+                       PASS_REGULAR_EXPRESSION "\"cascade physical \\+ imc \\(physical f_turb\\)\": {\"t90_s\": [0-9]"
+                       LABELS "example;sweep")
   # the sweep (seven steps, four controllers each): not in the sanitizer preset, where it takes minutes
   add_test(NAME example.boost_sweep COMMAND boost_step --sweep --out ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(example.boost_sweep PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*boost_sweep.csv" LABELS "example;sweep"

@@ -8,7 +8,7 @@
 //              [--boost imc|integrator] [--all] [--sweep] [--json] [--out DIR]
 //              [--tc-speed S] [--tc-boost S] [--kb K] [--band RAD_S] [--pi 0|1] [--tc-baseline S]
 //              [--throttle-kp KP] [--throttle-ti S] [--setpoint-data map|engine] [--held-range]
-//              [--compensator-error]
+//              [--compensator-error] [--compensator empirical|physical]
 //
 // --load in g per revolution (0: wide-open throttle), --from/--to in kPa. --all runs every set
 // point with each F_boost, then the default cascade with f_turb at the air flow at the requested
@@ -25,12 +25,14 @@
 // boost_sweep.csv (and prints them). The tuning and throttle options apply to the sweep; the
 // step and controller options (--rpm ... --boost, --all, --json) do not.
 // --all's rows "requested m_c,SP", "measured m_a" and "Fig. 4.20 loop" are always the physical set point with the
-// IMC F_boost.
+// IMC F_boost and the empirical f_turb.
 // A run that steps before the throttle's loop holds its air mass (air_mass_held()) gets a warning on stderr.
 // --held-range prints, at --rpm, the boost range each held air mass allows (0.8 to 1.8 g/rev, and
 // --load's): a held-air-mass step must start and end within it. --compensator-error prints the
 // empirical compensator's speed and inverse against the engine's steady states at --rpm, wide
-// open and at --load.
+// open and at --load. --compensator physical puts the physical compensator (4.28)-(4.32), fitted
+// on the same steady states, in the empirical one's place as f_turb, for every cascade and for
+// --compensator-error.
 #include <spool/sim/boost_design.hpp>
 #include <spool/sim/boost_step.hpp>
 
@@ -54,8 +56,8 @@ using namespace spool::sim;
 
 using Integrator = ConditionalIntegrator<double>;
 using Imc = Pid<double, units::si::pressure, units::si::angular_velocity>;
-template <class F1, class FBoost>
-using ThesisCascade = BoostController<F1, FBoost, EmpiricalCompensator<double>>;
+template <class F1, class FBoost, class Comp>
+using ThesisCascade = BoostController<F1, FBoost, Comp>;
 /// the default cascade with f_turb at the air flow at the requested boost, as f1
 using RequestedFlowCascade =
     BoostController<PhysicalSetpoint<double>, Imc, EmpiricalCompensator<double>, WastegateServo<double>, 10,
@@ -139,43 +141,56 @@ int print_held_range(const plant::MeanValueEngine& engine, const BoostStepOption
 /// speed loop's to remove, and where f_turb^-1 at each steady state's own air flow returns nearly
 /// the same position for every speed, the path from the virtual speed to the wastegate has
 /// almost no gain.
-int print_compensator_error(const plant::MeanValueEngine& engine, const BoostStepOptions& o) {
+int print_compensator_error(const plant::MeanValueEngine& engine, const BoostStepOptions& o, const std::string& which) {
   const BoostCalibrationOptions co;
   auto cal = calibrate_boost_controller(engine, o.plant.actuator, co);
   if (!cal) {
     std::fprintf(stderr, "boost_step: %s\n", cal.error().message.c_str());
     return 1;
   }
-  const auto comp = design_empirical_compensator<double>(cal->compensator_fit.parameters);
-  if (!comp) {
-    std::fprintf(stderr, "boost_step: %s\n", comp.error().message.c_str());
-    return 1;
-  }
-  const auto& fit = cal->compensator_fit;
-  std::printf(
-      "empirical compensator (4.33)-(4.35), fitted on %zu steady states at %zu engine speeds\n"
-      "(position error mean %.3f, max %.3f), against the steady states at %.0f rpm\n",
-      cal->compensator_samples, co.engine_speeds_rpm.size(), fit.error.mean, fit.error.max, o.engine_speed_rpm);
-  std::printf("%10s %9s %10s %10s %11s %14s %10s %16s\n", "load [g]", "position", "p_ic [kPa]", "m [kg/s]", "N [rad/s]",
-              "f_turb [rad/s]", "error", "f_turb^-1(N)");
-  const plant::EngineInput ambient;
-  std::vector<double> loads{0.0};
-  if (o.air_per_rev > 0) loads.push_back(o.air_per_rev);
-  for (const double load : loads)
-    for (const auto& p : plant::load_line(engine, sim::detail::engine_speed_of(o), load, co.positions)) {
-      const CompensatorInput<double> op{units::kg_per_s(p.air_flow), units::kg_per_s(p.fuel_flow),
-                                        units::Pa(ambient.ambient_pressure),
-                                        units::kelvin(ambient.ambient_temperature)};
-      const double model = comp->speed(units::Ratio<double>::from_value(p.wastegate), op).value();
-      const double back = comp->inverse(units::rad_per_s(p.turbo_speed), op).position.value();
-      if (load > 0)
-        std::printf("%10.2f", load * 1e3);
-      else
-        std::printf("%10s", "wide open");
-      std::printf(" %9.2f %10.1f %10.4f %11.0f %14.0f %+10.0f %16.3f\n", p.wastegate, p.boost_pressure / 1e3,
-                  p.air_flow, p.turbo_speed, model, model - p.turbo_speed, back);
+  const bool physical = which == "physical";
+  auto print = [&](const auto& comp, const PositionError& error) {
+    std::printf(
+        "%s compensator %s, fitted on %zu steady states at %zu engine speeds\n"
+        "(position error mean %.3f, max %.3f), against the steady states at %.0f rpm\n",
+        physical ? "physical" : "empirical", physical ? "(4.28)-(4.32)" : "(4.33)-(4.35)", cal->compensator_samples,
+        co.engine_speeds_rpm.size(), error.mean, error.max, o.engine_speed_rpm);
+    std::printf("%10s %9s %10s %10s %11s %14s %10s %16s\n", "load [g]", "position", "p_ic [kPa]", "m [kg/s]",
+                "N [rad/s]", "f_turb [rad/s]", "error", "f_turb^-1(N)");
+    const plant::EngineInput ambient;
+    std::vector<double> loads{0.0};
+    if (o.air_per_rev > 0) loads.push_back(o.air_per_rev);
+    for (const double load : loads)
+      for (const auto& p : plant::load_line(engine, sim::detail::engine_speed_of(o), load, co.positions)) {
+        const CompensatorInput<double> op{units::kg_per_s(p.air_flow), units::kg_per_s(p.fuel_flow),
+                                          units::Pa(ambient.ambient_pressure),
+                                          units::kelvin(ambient.ambient_temperature)};
+        const double model = comp.speed(units::Ratio<double>::from_value(p.wastegate), op).value();
+        const double back = comp.inverse(units::rad_per_s(p.turbo_speed), op).position.value();
+        if (load > 0)
+          std::printf("%10.2f", load * 1e3);
+        else
+          std::printf("%10s", "wide open");
+        std::printf(" %9.2f %10.1f %10.4f %11.0f %14.0f %+10.0f %16.3f\n", p.wastegate, p.boost_pressure / 1e3,
+                    p.air_flow, p.turbo_speed, model, model - p.turbo_speed, back);
+      }
+  };
+  auto report = [&](const auto& comp, const PositionError& error) -> int {
+    if (!comp) {
+      std::fprintf(stderr, "boost_step: %s\n", comp.error().message.c_str());
+      return 1;
     }
-  return 0;
+    print(*comp, error);
+    return 0;
+  };
+  if (physical) {
+    if (!cal->physical_compensator_fit) {
+      std::fprintf(stderr, "boost_step: %s\n", cal->physical_compensator_fit.error().message.c_str());
+      return 1;
+    }
+    return report(make_compensator<PhysicalCompensator<double>>(*cal), cal->physical_compensator_fit->error);
+  }
+  return report(make_compensator<EmpiricalCompensator<double>>(*cal), cal->compensator_fit.error);
 }
 
 /// On stderr, the first run that stepped before the throttle's loop held its air mass.
@@ -223,7 +238,7 @@ struct Experiment {
 /// the named cascades (set point, F_boost), optionally the feedback speed loop, and the baseline.
 std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, const BoostStepOptions& o,
                                          const BoostTuning& tuning, const BaselineTuning& baseline_tuning,
-                                         PhysicalSetpointData setpoint_data,
+                                         PhysicalSetpointData setpoint_data, const std::string& compensator,
                                          const std::vector<std::pair<std::string, std::string>>& cascades,
                                          bool feedback_row, bool verbose) {
   BoostCalibrationOptions co;
@@ -252,6 +267,9 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
                                       : "the compressor map");
     std::printf("  empirical compensator: %zu steady states, position error mean %.3f, max %.3f\n",
                 cal->compensator_samples, cal->compensator_fit.error.mean, cal->compensator_fit.error.max);
+    if (compensator == "physical" && cal->physical_compensator_fit)
+      std::printf("  physical compensator: the same steady states, position error mean %.3f, max %.3f\n",
+                  cal->physical_compensator_fit->error.mean, cal->physical_compensator_fit->error.max);
     std::printf(
         "  identified at %.0f rpm, %.2f g/rev: T_t %.3f s (L %.3f s, fit %.1f %%), K_p %.2f Pa/(rad/s), "
         "T_p %.3f s (fit %.1f %%)\n",
@@ -294,24 +312,32 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
     x.rows.push_back({name, std::move(*r)});
     return true;
   };
+  // the named set point and F_boost, with the chosen f_turb
+  auto run_with = [&](const std::string& name, const std::string& sp, bool integrator, auto comp) -> bool {
+    using Comp = typename decltype(comp)::type;
+    if (sp == "physical")
+      return integrator
+                 ? run_cascade(name, std::type_identity<ThesisCascade<PhysicalSetpoint<double>, Integrator, Comp>>{})
+                 : run_cascade(name, std::type_identity<ThesisCascade<PhysicalSetpoint<double>, Imc, Comp>>{});
+    if (sp == "map")
+      return integrator ? run_cascade(name, std::type_identity<ThesisCascade<MapTable, Integrator, Comp>>{})
+                        : run_cascade(name, std::type_identity<ThesisCascade<MapTable, Imc, Comp>>{});
+    if (sp == "zero-slope")
+      return integrator
+                 ? run_cascade(name, std::type_identity<ThesisCascade<ZeroSlopeSetpoint<double>, Integrator, Comp>>{})
+                 : run_cascade(name, std::type_identity<ThesisCascade<ZeroSlopeSetpoint<double>, Imc, Comp>>{});
+    std::fprintf(stderr, "boost_step: --setpoint is physical, map or zero-slope\n");
+    return false;
+  };
   auto run_named = [&](const std::string& sp, const std::string& fb) -> bool {
-    const std::string name = "cascade " + sp + " + " + fb;
-    const bool integrator = fb == "integrator";
+    const std::string name = "cascade " + sp + " + " + fb + (compensator == "physical" ? " (physical f_turb)" : "");
     if (fb != "integrator" && fb != "imc") {
       std::fprintf(stderr, "boost_step: --boost is integrator or imc\n");
       return false;
     }
-    if (sp == "physical")
-      return integrator ? run_cascade(name, std::type_identity<ThesisCascade<PhysicalSetpoint<double>, Integrator>>{})
-                        : run_cascade(name, std::type_identity<ThesisCascade<PhysicalSetpoint<double>, Imc>>{});
-    if (sp == "map")
-      return integrator ? run_cascade(name, std::type_identity<ThesisCascade<MapTable, Integrator>>{})
-                        : run_cascade(name, std::type_identity<ThesisCascade<MapTable, Imc>>{});
-    if (sp == "zero-slope")
-      return integrator ? run_cascade(name, std::type_identity<ThesisCascade<ZeroSlopeSetpoint<double>, Integrator>>{})
-                        : run_cascade(name, std::type_identity<ThesisCascade<ZeroSlopeSetpoint<double>, Imc>>{});
-    std::fprintf(stderr, "boost_step: --setpoint is physical, map or zero-slope\n");
-    return false;
+    return compensator == "physical"
+               ? run_with(name, sp, fb == "integrator", std::type_identity<PhysicalCompensator<double>>{})
+               : run_with(name, sp, fb == "integrator", std::type_identity<EmpiricalCompensator<double>>{});
   };
   for (const auto& [sp, fb] : cascades)
     if (!run_named(sp, fb)) return std::nullopt;
@@ -345,7 +371,8 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
 
 /// The sweep: one row per experiment and controller, to `path` and to stdout.
 int run_sweep(const plant::MeanValueEngine& engine, const BoostStepOptions& base, const BoostTuning& tuning,
-              const BaselineTuning& baseline_tuning, PhysicalSetpointData setpoint_data, const std::string& path) {
+              const BaselineTuning& baseline_tuning, PhysicalSetpointData setpoint_data, const std::string& compensator,
+              const std::string& path) {
   struct Step {
     double rpm, load, from, to;
   };
@@ -374,7 +401,7 @@ int run_sweep(const plant::MeanValueEngine& engine, const BoostStepOptions& base
     o.air_per_rev = s.load;
     o.boost_before = s.from;
     o.boost_after = s.to;
-    auto x = run_experiment(engine, o, tuning, baseline_tuning, setpoint_data, cascades, false, false);
+    auto x = run_experiment(engine, o, tuning, baseline_tuning, setpoint_data, compensator, cascades, false, false);
     if (!x) {
       std::fclose(f);
       return 1;
@@ -406,7 +433,7 @@ int main(int argc, char** argv) {
   o.air_per_rev = 1.59e-3;
   o.boost_before = 170e3;
   o.boost_after = 210e3;
-  std::string out = ".", setpoint = "physical", boost = "imc";
+  std::string out = ".", setpoint = "physical", boost = "imc", compensator = "empirical";
   bool json = false, all = false, sweep = false, held_range = false, compensator_error = false;
   BoostTuning tuning;
   BaselineTuning baseline_tuning;
@@ -459,6 +486,12 @@ int main(int argc, char** argv) {
         return 2;
       }
       setpoint_data = v == "map" ? PhysicalSetpointData::compressor_map : PhysicalSetpointData::engine_steady_states;
+    } else if (a == "--compensator" && has) {
+      compensator = argv[++i];
+      if (compensator != "empirical" && compensator != "physical") {
+        std::fprintf(stderr, "boost_step: --compensator is empirical or physical\n");
+        return 2;
+      }
     } else if (a == "--tc-baseline" && has)
       baseline_tuning.closed_loop_time_constant = units::seconds(std::atof(argv[++i]));
     else {
@@ -482,14 +515,14 @@ int main(int argc, char** argv) {
   }
   const plant::MeanValueEngine engine;
   if (held_range) return print_held_range(engine, o);
-  if (compensator_error) return print_compensator_error(engine, o);
-  if (sweep) return run_sweep(engine, o, tuning, baseline_tuning, setpoint_data, out + "/boost_sweep.csv");
+  if (compensator_error) return print_compensator_error(engine, o, compensator);
+  if (sweep) return run_sweep(engine, o, tuning, baseline_tuning, setpoint_data, compensator, out + "/boost_sweep.csv");
   std::vector<std::pair<std::string, std::string>> cascades{{setpoint, boost}};
   if (all)
     for (const char* sp : {"physical", "map", "zero-slope"})
       for (const char* fb : {"integrator", "imc"})
         if (sp != setpoint || fb != boost) cascades.emplace_back(sp, fb);
-  auto x = run_experiment(engine, o, tuning, baseline_tuning, setpoint_data, cascades, all, !json);
+  auto x = run_experiment(engine, o, tuning, baseline_tuning, setpoint_data, compensator, cascades, all, !json);
   if (!x) return 1;
   const auto& rows = x->rows;
   const auto& limit = x->limit;

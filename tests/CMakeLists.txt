@@ -43,6 +43,7 @@ add_executable(spool_tests
   plant/engine_models_test.cpp
   plant/sensor_test.cpp
   plant/turbocharged_engine_test.cpp
+  plant/boost_calibration_test.cpp
   detect/cusum_test.cpp
   safety/monitors_test.cpp
   safety/supervisor_test.cpp

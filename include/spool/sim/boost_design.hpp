@@ -6,7 +6,9 @@
 //      steady states of 2., PhysicalSetpointData), the look-up set point (4.14) from the
 //      compressor model on a grid;
 //   2. steady states at constant loads and engine speeds (load_line): the empirical
-//      compensator (4.33)-(4.36) fitted on them, and the baseline's wastegate table;
+//      compensator (4.33)-(4.36) and the physical one (4.28)-(4.32) fitted on them (the
+//      physical one with the engine's turbine-flow model, the fit of its turbine map), and
+//      the baseline's wastegate table;
 //   3. a wastegate step at the experiment's operating point (wastegate_step_at_load), from
 //      which (5.1), (5.2) and (5.3) are identified;
 //   4. design_boost_controller() and design_baseline_controller() from those models.
@@ -22,6 +24,7 @@
 #include "spool/cascade/baseline_controller.hpp"
 #include "spool/cascade/design_boost_controller.hpp"
 #include "spool/compensator/fit_empirical_compensator.hpp"
+#include "spool/compensator/fit_physical_compensator.hpp"
 #include "spool/ident/process_models.hpp"
 #include "spool/plant/engine/boost_calibration.hpp"
 #include "spool/plant/engine/turbocharged_engine.hpp"
@@ -73,7 +76,11 @@ struct BoostCalibration {
   std::size_t physical_samples = 0;  ///< the steady states it was fitted to; 0: the compressor map
   MapTable map_setpoint;
   EmpiricalCompensatorFit compensator_fit;
-  std::size_t compensator_samples = 0;
+  std::size_t compensator_samples = 0;  ///< the steady states both compensators were fitted to
+  /// the physical compensator's fit, or why it failed: an error here fails only the cascades that
+  /// use PhysicalCompensator (make_compensator), not the calibration
+  Expected<PhysicalCompensatorFit<SquareRootTurbine<double>>> physical_compensator_fit =
+      make_error(Errc::invalid_argument, "the physical compensator was not fitted");
   BoostDynamics dynamics;
   BaselineTable baseline_table;
 
@@ -109,6 +116,7 @@ struct BoostCalibration {
   if (engine_fit && !(o.physical_setpoint_min_ratio >= 1 && std::isfinite(o.physical_setpoint_min_ratio)))
     return make_error(Errc::invalid_argument, fn + "physical_setpoint_min_ratio must be finite and at least 1");
   std::vector<EmpiricalCompensatorSample> samples;
+  std::vector<PhysicalCompensatorSample> physical_samples;
   std::vector<PhysicalSetpointSample> setpoint_points;
   // the ambient conditions of the steady states (load_line's EngineInput keeps its defaults)
   const plant::EngineInput ambient;
@@ -123,6 +131,11 @@ struct BoostCalibration {
     for (double load : o.loads)
       for (const auto& p : plant::load_line(engine, w, load, o.positions)) {
         samples.push_back({p.wastegate, units::kg_per_s(p.air_flow), units::rad_per_s(p.turbo_speed)});
+        physical_samples.push_back({p.wastegate, units::kg_per_s(p.air_flow), units::kg_per_s(p.fuel_flow),
+                                    units::rad_per_s(p.turbo_speed), units::Pa(ambient.ambient_pressure),
+                                    units::kelvin(ambient.ambient_temperature),
+                                    units::kelvin(p.exhaust_manifold_temperature), units::Pa(p.turbine_outlet_pressure),
+                                    units::Pa(p.exhaust_manifold_pressure)});
         setpoint_point(p);
       }
     if (engine_fit && std::find(o.loads.begin(), o.loads.end(), 0.0) == o.loads.end())
@@ -136,6 +149,7 @@ struct BoostCalibration {
   auto fit = fit_empirical_compensator(samples);
   if (!fit) return make_error(fit.error().code, fn + fit.error().message);
   c.compensator_fit = *fit;
+  c.physical_compensator_fit = fit_physical_compensator(physical_samples, engine.turbine(), units::rad_per_s(limit));
 
   const double w_id = o.identification_rpm * std::numbers::pi / 30.0;
   const auto id_line = plant::load_line(engine, w_id, o.identification_load, o.positions);
@@ -179,12 +193,25 @@ template <class F>
   }
 }
 
+/// The compensator f_turb of type C from the calibration.
+template <class C>
+[[nodiscard]] Expected<C> make_compensator(const BoostCalibration& c) {
+  if constexpr (std::is_same_v<C, PhysicalCompensator<double>>) {
+    if (!c.physical_compensator_fit) return c.physical_compensator_fit.error();
+    return design_physical_compensator<double>(c.physical_compensator_fit->parameters);
+  } else {
+    static_assert(std::is_same_v<C, EmpiricalCompensator<double>>,
+                  "make_compensator: EmpiricalCompensator<double> or PhysicalCompensator<double>");
+    return design_empirical_compensator<double>(c.compensator_fit.parameters);
+  }
+}
+
 /// A cascade of the given types, designed from the calibration.
 template <class Controller>
 [[nodiscard]] Expected<BoostControllerDesign<Controller>> make_cascade(const BoostCalibration& c, BoostTuning t) {
   auto f1 = make_setpoint<typename Controller::boost_loop_type::setpoint_type>(c);
   if (!f1) return f1.error();
-  auto comp = design_empirical_compensator<double>(c.compensator_fit.parameters);
+  auto comp = make_compensator<typename Controller::speed_loop_type::compensator_type>(c);
   if (!comp) return comp.error();
   t.speed_ceiling = c.ceiling;
   return design_boost_controller<Controller>(*f1, *comp, c.models(), t);

@@ -27,6 +27,9 @@ namespace spool::plant {
 struct LoadPoint {
   double engine_speed, wastegate, throttle;
   double boost_pressure, turbo_speed, air_flow, fuel_flow, air_per_rev;
+  /// the exhaust side before and after the turbine: p_em, T_em and p_t (what the physical
+  /// compensator (4.28)-(4.32) is fitted to)
+  double exhaust_manifold_pressure, exhaust_manifold_temperature, turbine_outlet_pressure;
 };
 
 template <MeanValueEngineModel Engine>
@@ -52,8 +55,17 @@ template <MeanValueEngineModel Engine>
       op = *s;
     }
   }
-  return LoadPoint{engine_speed, wastegate, u.throttle, op.state[p_ic], op.state[w_tc],
-                   op.signals.w_compressor, op.signals.w_fuel, op.signals.air_per_rev};
+  return LoadPoint{engine_speed,
+                   wastegate,
+                   u.throttle,
+                   op.state[p_ic],
+                   op.state[w_tc],
+                   op.signals.w_compressor,
+                   op.signals.w_fuel,
+                   op.signals.air_per_rev,
+                   op.state[p_em],
+                   op.signals.t_exhaust_manifold,
+                   op.state[p_t]};
 }
 
 /// The steady states at each wastegate position of `positions` where the load is reachable.

@@ -1,0 +1,78 @@
+// What the boost controller is calibrated from on the engine model (plant/engine/boost_calibration.hpp):
+// the exhaust side of a steady state against the engine's own state and signals, and the
+// physical compensator (4.28)-(4.32) fitted to the wide-open steady states against those steady
+// states (the engine's turbo speed at each wastegate position, which the compensator does not see).
+#include "spool/plant/engine/boost_calibration.hpp"
+#include "spool/compensator/fit_physical_compensator.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+using namespace spool;
+using namespace spool::plant;
+
+namespace {
+constexpr double rpm_to_rad = std::numbers::pi / 30.0;
+const std::vector<double> positions{0.0, 0.03, 0.06, 0.1, 0.15, 0.2, 0.3};
+
+PhysicalCompensatorSample sample_of(const LoadPoint& p, const EngineInput& ambient) {
+  return {p.wastegate,
+          units::kg_per_s(p.air_flow),
+          units::kg_per_s(p.fuel_flow),
+          units::rad_per_s(p.turbo_speed),
+          units::Pa(ambient.ambient_pressure),
+          units::kelvin(ambient.ambient_temperature),
+          units::kelvin(p.exhaust_manifold_temperature),
+          units::Pa(p.turbine_outlet_pressure),
+          units::Pa(p.exhaust_manifold_pressure)};
+}
+}  // namespace
+
+TEST_CASE("a steady state at load carries the engine's exhaust side: p_em, T_em and p_t", "[plant][calibration]") {
+  const MeanValueEngine engine;
+  const auto p = steady_state_at_load(engine, 3000.0 * rpm_to_rad, 0.0, 0.1);
+  REQUIRE(p);
+  EngineInput u;
+  u.engine_speed = 3000.0 * rpm_to_rad;
+  u.wastegate = 0.1;
+  u.throttle = 100.0;
+  const auto op = steady_state(engine, u);
+  REQUIRE(op);
+  CHECK(p->exhaust_manifold_pressure == op->state[p_em]);
+  CHECK(p->turbine_outlet_pressure == op->state[p_t]);
+  CHECK(p->exhaust_manifold_temperature == op->signals.t_exhaust_manifold);
+  // the order the turbine and the exhaust system impose: p_em > p_t > p_amb
+  CHECK(p->exhaust_manifold_pressure > p->turbine_outlet_pressure);
+  CHECK(p->turbine_outlet_pressure > u.ambient_pressure);
+}
+
+TEST_CASE("the physical compensator fitted on the engine's wide-open steady states gives their turbo speed",
+          "[plant][calibration][compensator]") {
+  const MeanValueEngine engine;
+  const EngineInput ambient;
+  std::vector<PhysicalCompensatorSample> samples;
+  for (double rpm : {2000.0, 3000.0, 4000.0, 5000.0})
+    for (const auto& p : load_line(engine, rpm * rpm_to_rad, 0.0, positions)) samples.push_back(sample_of(p, ambient));
+  REQUIRE(samples.size() == 4 * positions.size());
+  const auto fit =
+      fit_physical_compensator(samples, engine.turbine(), units::rad_per_s(engine.parameters().turbo_speed_limit));
+  REQUIRE(fit);
+  const auto comp = design_physical_compensator<double>(fit->parameters);
+  REQUIRE(comp);
+  // along the 3000 rpm line, from shut to 0.15 (where the high boosts are): the speed within 2 %
+  // (1.4-1.6 % with these samples) and the inverse within 0.025 of travel. The empirical
+  // compensator (4.33)-(4.35) of the calibration is 5 700 rad/s, 27 %, high at the shut end
+  // there (docs/cascade/boost_controller.md). Towards the open end the power law (4.30) falls
+  // off: 4 % at 0.2 with these samples.
+  for (const auto& p : load_line(engine, 3000.0 * rpm_to_rad, 0.0, {0.0, 0.06, 0.1, 0.15})) {
+    const auto s = sample_of(p, ambient);
+    const CompensatorInput<double> op{s.air_flow, s.fuel_flow, s.ambient_pressure, s.ambient_temperature};
+    INFO("position " << p.wastegate << ", turbo speed " << p.turbo_speed << " rad/s");
+    CHECK(comp->speed(units::Ratio<double>::from_value(p.wastegate), op).value() ==
+          Approx(p.turbo_speed).epsilon(0.02));
+    CHECK(comp->inverse(s.turbo_speed, op).position.value() == Approx(p.wastegate).margin(0.025));
+  }
+}
