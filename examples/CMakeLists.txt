@@ -62,12 +62,12 @@ if(SPOOL_BUILD_TESTS)
   set(row "+0\\.00 +[0-9.]+ +0\\.[0-9]+ +[0-9]+ +[0-9]+ +[-+][0-9]+ +0\\.[0-9]+")
   set_tests_properties(example.boost_step_compensator_error PROPERTIES
                        PASS_REGULAR_EXPRESSION "wide open ${row}.* 1\\.59 ${row}" LABELS "example;sweep")
-  # the physical compensator (4.28)-(4.32) in its place: its speed at the shut end of the 3000 rpm
-  # wide-open line within 1000 rad/s of the engine's (the empirical one is 5700 rad/s high
-  # there), and the step run with it
+  # the physical compensator (4.28)-(4.32) in its place: its speed at the shut stop at 3000 rpm,
+  # wide open and at 1.59 g/rev, within 400 rad/s of the engine's (the empirical one is 5723 and
+  # 599 rad/s high there), and the step run with it
   add_test(NAME example.boost_step_compensator_error_physical
            COMMAND boost_step --rpm 3000 --load 1.59 --compensator-error --compensator physical)
-  set(near "+0\\.00 +[0-9.]+ +0\\.[0-9]+ +[0-9]+ +[0-9]+ +[-+][0-9]?[0-9]?[0-9] +0\\.[0-9]+")
+  set(near "+0\\.00 +[0-9.]+ +0\\.[0-9]+ +[0-9]+ +[0-9]+ +[-+][0-3]?[0-9]?[0-9] +0\\.[0-9]+")
   set_tests_properties(example.boost_step_compensator_error_physical PROPERTIES
                        PASS_REGULAR_EXPRESSION "^physical compensator .*wide open ${near}.* 1\\.59 ${near}"
                        LABELS "example;sweep")

@@ -25,7 +25,7 @@
 // boost_sweep.csv (and prints them). The tuning and throttle options apply to the sweep; the
 // step and controller options (--rpm ... --boost, --all, --json) do not.
 // --all's rows "requested m_c,SP", "measured m_a" and "Fig. 4.20 loop" are always the physical set point with the
-// IMC F_boost and the empirical f_turb.
+// IMC F_boost, with the chosen f_turb.
 // A run that steps before the throttle's loop holds its air mass (air_mass_held()) gets a warning on stderr.
 // --held-range prints, at --rpm, the boost range each held air mass allows (0.8 to 1.8 g/rev, and
 // --load's): a held-air-mass step must start and end within it. --compensator-error prints the
@@ -59,18 +59,20 @@ using Imc = Pid<double, units::si::pressure, units::si::angular_velocity>;
 template <class F1, class FBoost, class Comp>
 using ThesisCascade = BoostController<F1, FBoost, Comp>;
 /// the default cascade with f_turb at the air flow at the requested boost, as f1
+template <class Comp>
 using RequestedFlowCascade =
-    BoostController<PhysicalSetpoint<double>, Imc, EmpiricalCompensator<double>, WastegateServo<double>, 10,
-                    EcuSignals<double>, SpeedLoopStructure::reference_feedforward, CompensatorAirFlow::requested>;
+    BoostController<PhysicalSetpoint<double>, Imc, Comp, WastegateServo<double>, 10, EcuSignals<double>,
+                    SpeedLoopStructure::reference_feedforward, CompensatorAirFlow::requested>;
 /// the default cascade with f_turb at the measured air flow, as in the thesis
+template <class Comp>
 using MeasuredFlowCascade =
-    BoostController<PhysicalSetpoint<double>, Imc, EmpiricalCompensator<double>, WastegateServo<double>, 10,
-                    EcuSignals<double>, SpeedLoopStructure::reference_feedforward, CompensatorAirFlow::measured>;
+    BoostController<PhysicalSetpoint<double>, Imc, Comp, WastegateServo<double>, 10, EcuSignals<double>,
+                    SpeedLoopStructure::reference_feedforward, CompensatorAirFlow::measured>;
 /// the thesis' speed loop of Fig. 4.20 as published (feedback only, back-calculation through
 /// f_turb, f_turb at the measured air flow)
-using FeedbackCascade =
-    BoostController<PhysicalSetpoint<double>, Imc, EmpiricalCompensator<double>, WastegateServo<double>, 10,
-                    EcuSignals<double>, SpeedLoopStructure::feedback, CompensatorAirFlow::measured>;
+template <class Comp>
+using FeedbackCascade = BoostController<PhysicalSetpoint<double>, Imc, Comp, WastegateServo<double>, 10,
+                                        EcuSignals<double>, SpeedLoopStructure::feedback, CompensatorAirFlow::measured>;
 
 struct Row {
   std::string name;
@@ -78,11 +80,13 @@ struct Row {
 };
 
 void print_table(const std::vector<Row>& rows, double limit) {
-  std::printf("%-32s %8s %8s %9s %9s %9s %9s %7s %9s\n", "controller", "t90 [s]", "t90/lim", "overshoot", "settle[s]",
-              "ss [kPa]", "osc", "travel", "N_pk[k/s]");
+  int width = 32;  // the controller's column: at least 32, wider for a longer name
+  for (const auto& r : rows) width = std::max(width, static_cast<int>(r.name.size()) + 1);
+  std::printf("%-*s %8s %8s %9s %9s %9s %9s %7s %9s\n", width, "controller", "t90 [s]", "t90/lim", "overshoot",
+              "settle[s]", "ss [kPa]", "osc", "travel", "N_pk[k/s]");
   for (const auto& r : rows) {
     const auto& m = r.result.metrics;
-    std::printf("%-32s %8.3f %8.2f %8.1f%% %9.3f %9.2f %8.1f%% %7.2f %9.2f\n", r.name.c_str(), m.rise_time_90,
+    std::printf("%-*s %8.3f %8.2f %8.1f%% %9.3f %9.2f %8.1f%% %7.2f %9.2f\n", width, r.name.c_str(), m.rise_time_90,
                 m.rise_time_90 / limit, 100 * m.overshoot, m.settling_time - m.rise_time_90, m.steady_state_error / 1e3,
                 100 * m.oscillation, m.wastegate_travel, m.turbo_speed_peak / 1e3);
   }
@@ -135,20 +139,20 @@ int print_held_range(const plant::MeanValueEngine& engine, const BoostStepOption
   return 0;
 }
 
-/// The empirical compensator f_turb as the experiment calibrates it (over every engine speed of
-/// BoostCalibrationOptions), against the engine's steady states at the experiment's engine speed:
-/// wide open and at --load, at the calibration's wastegate positions. Its error there is the
-/// speed loop's to remove, and where f_turb^-1 at each steady state's own air flow returns nearly
-/// the same position for every speed, the path from the virtual speed to the wastegate has
-/// almost no gain.
-int print_compensator_error(const plant::MeanValueEngine& engine, const BoostStepOptions& o, const std::string& which) {
+/// The compensator f_turb (`compensator`: "empirical" or "physical") as the experiment calibrates
+/// it (over every engine speed of BoostCalibrationOptions), against the engine's steady states at the experiment's
+/// engine speed: wide open and at --load, at the calibration's wastegate positions. Its error there is the speed loop's
+/// to remove, and where f_turb^-1 at each steady state's own air flow returns nearly the same position for every speed,
+/// the path from the virtual speed to the wastegate has almost no gain.
+int print_compensator_error(const plant::MeanValueEngine& engine, const BoostStepOptions& o,
+                            const std::string& compensator) {
   const BoostCalibrationOptions co;
   auto cal = calibrate_boost_controller(engine, o.plant.actuator, co);
   if (!cal) {
     std::fprintf(stderr, "boost_step: %s\n", cal.error().message.c_str());
     return 1;
   }
-  const bool physical = which == "physical";
+  const bool physical = compensator == "physical";
   auto print = [&](const auto& comp, const PositionError& error) {
     std::printf(
         "%s compensator %s, fitted on %zu steady states at %zu engine speeds\n"
@@ -341,9 +345,16 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
   };
   for (const auto& [sp, fb] : cascades)
     if (!run_named(sp, fb)) return std::nullopt;
-  if (feedback_row && (!run_cascade("physical + imc, requested m_c,SP", std::type_identity<RequestedFlowCascade>{}) ||
-                       !run_cascade("physical + imc, measured m_a", std::type_identity<MeasuredFlowCascade>{}) ||
-                       !run_cascade("physical + imc, Fig. 4.20 loop", std::type_identity<FeedbackCascade>{})))
+  // the default cascade's variants of --all, with the chosen f_turb
+  auto run_variants = [&](auto comp) -> bool {
+    using Comp = typename decltype(comp)::type;
+    const std::string f_turb = compensator == "physical" ? " (physical f_turb)" : "";
+    return run_cascade("physical + imc, requested m_c,SP" + f_turb, std::type_identity<RequestedFlowCascade<Comp>>{}) &&
+           run_cascade("physical + imc, measured m_a" + f_turb, std::type_identity<MeasuredFlowCascade<Comp>>{}) &&
+           run_cascade("physical + imc, Fig. 4.20 loop" + f_turb, std::type_identity<FeedbackCascade<Comp>>{});
+  };
+  if (feedback_row && !(compensator == "physical" ? run_variants(std::type_identity<PhysicalCompensator<double>>{})
+                                                  : run_variants(std::type_identity<EmpiricalCompensator<double>>{})))
     return std::nullopt;
 
   auto baseline = make_baseline(*cal, baseline_tuning);

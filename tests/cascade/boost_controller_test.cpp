@@ -26,8 +26,9 @@ template <class T> using Imc = Pid<T, units::si::pressure, units::si::angular_ve
 
 /// The servo's start-up search on the actuator model, which must end running.
 template <class C>
-void search(C& c, plant::ElectricActuator& actuator) {
-  REQUIRE(finish_search(c, actuator, [](double raw) { return signals<typename C::scalar>(180e3, 120e3, 8000.0, raw); }));
+void start(C& c, plant::ElectricActuator& actuator) {
+  using T = typename C::scalar;
+  REQUIRE(finish_search(c, actuator, [](double raw) { return signals<T>(180e3, 120e3, 8000.0, raw); }));
 }
 
 // Swapping a method is a change of one type; each composition is a block and a plain value.
@@ -163,7 +164,7 @@ TEMPLATE_TEST_CASE("f_turb^-1 runs at the achievable air flow by default, at the
   };
   auto run = [&](auto& c) {
     plant::ElectricActuator actuator;
-    search(c, actuator);
+    start(c, actuator);
     typename std::remove_cvref_t<decltype(c)>::output y{};
     for (int j = 0; j < 25; ++j) {
       y = c.step(with_flows(signals<T>(180e3, 175e3, 12500.0, actuator.sensor())));
@@ -193,7 +194,7 @@ TEMPLATE_TEST_CASE("f_turb^-1 runs at the achievable air flow by default, at the
   // the three flows equal: every choice commands the same
   auto same = [&](auto c) {
     plant::ElectricActuator actuator;
-    search(c, actuator);
+    start(c, actuator);
     T u = 0;
     for (int j = 0; j < 25; ++j) {
       const auto y = c.step(signals<T>(180e3, 175e3, 12500.0, actuator.sensor()));
@@ -212,7 +213,7 @@ TEMPLATE_TEST_CASE("f1 reads the air flow at the requested boost, not the achiev
   using T = TestType;
   auto c = physical_controller<T>();
   plant::ElectricActuator actuator;
-  search(c, actuator);
+  start(c, actuator);
   auto s = signals<T>(180e3, 150e3, 12500.0, actuator.sensor());
   s.air_flow_request = units::MassFlow<T>::from_value(T(0.16));
   s.air_flow_achievable = units::MassFlow<T>::from_value(T(0.08));
@@ -234,7 +235,7 @@ TEMPLATE_TEST_CASE("the composed controller steps without allocating and stays i
   using T = TestType;
   auto c = thesis_controller<T>();
   plant::ElectricActuator actuator;
-  search(c, actuator);
+  start(c, actuator);
   const auto hostile = test::hostile_values<T>();
   const auto random = test::uniform_sequence(4000, -2.0, 3.0, 11);
   test::AllocationGuard guard;

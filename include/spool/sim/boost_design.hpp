@@ -19,6 +19,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "spool/cascade/baseline_controller.hpp"
@@ -149,7 +150,11 @@ struct BoostCalibration {
   auto fit = fit_empirical_compensator(samples);
   if (!fit) return make_error(fit.error().code, fn + fit.error().message);
   c.compensator_fit = *fit;
-  c.physical_compensator_fit = fit_physical_compensator(physical_samples, engine.turbine(), units::rad_per_s(limit));
+  auto physical_fit = fit_physical_compensator(physical_samples, engine.turbine(), units::rad_per_s(limit));
+  if (physical_fit)
+    c.physical_compensator_fit = std::move(*physical_fit);
+  else
+    c.physical_compensator_fit = make_error(physical_fit.error().code, fn + physical_fit.error().message);
 
   const double w_id = o.identification_rpm * std::numbers::pi / 30.0;
   const auto id_line = plant::load_line(engine, w_id, o.identification_load, o.positions);
