@@ -81,7 +81,7 @@ struct Row {
 
 void print_table(const std::vector<Row>& rows, double limit) {
   int width = 32;  // the controller's column: at least 32, wider for a longer name
-  for (const auto& r : rows) width = std::max(width, static_cast<int>(r.name.size()) + 1);
+  for (const auto& r : rows) width = std::max(width, static_cast<int>(r.name.size()));
   std::printf("%-*s %8s %8s %9s %9s %9s %9s %7s %9s\n", width, "controller", "t90 [s]", "t90/lim", "overshoot",
               "settle[s]", "ss [kPa]", "osc", "travel", "N_pk[k/s]");
   for (const auto& r : rows) {

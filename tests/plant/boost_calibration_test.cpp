@@ -35,7 +35,8 @@ PhysicalCompensatorSample sample_of(const LoadPoint& p, const EngineInput& ambie
 }
 }  // namespace
 
-TEST_CASE("a steady state at load carries the engine's exhaust side: p_em, T_em and p_t", "[plant][calibration]") {
+TEST_CASE("a steady state at load holds its load and carries the engine's p_ic, p_em, T_em and p_t",
+          "[plant][calibration]") {
   const MeanValueEngine engine;
   // wide open, and at 1.59 g/rev, where the throttle is found by bisection
   for (const double load : {0.0, 1.59e-3}) {
@@ -48,6 +49,11 @@ TEST_CASE("a steady state at load carries the engine's exhaust side: p_em, T_em 
     u.throttle = p->throttle;
     const auto op = steady_state(engine, u);
     REQUIRE(op);
+    if (load > 0) {  // the bisection found a part-throttle state with the load asked for
+      CHECK(p->air_per_rev == Approx(load).epsilon(1e-3));
+      CHECK(p->throttle < 100.0);
+      CHECK(op->signals.air_per_rev == Approx(load).epsilon(1e-3));
+    }
     CHECK(p->exhaust_manifold_pressure == op->state[p_em]);
     CHECK(p->turbine_outlet_pressure == op->state[p_t]);
     CHECK(p->exhaust_manifold_temperature == op->signals.t_exhaust_manifold);
@@ -88,13 +94,13 @@ TEST_CASE("the physical compensator fitted on the engine's wide-open steady stat
   }
 }
 
-TEST_CASE("a calibration without a physical compensator fails only the cascades that use one",
+TEST_CASE("a calibration whose physical fit failed fails only the physical compensator, with the fit's message",
           "[plant][calibration][compensator]") {
   sim::BoostCalibration c;
-  c.physical_compensator_fit = make_error(Errc::invalid_argument, "calibrate_boost_controller: p_em must exceed p_t");
+  c.physical_compensator_fit = make_error(Errc::invalid_argument, "the fit's own message");
   const auto physical = sim::make_compensator<PhysicalCompensator<double>>(c);
   REQUIRE_FALSE(physical);
-  CHECK(physical.error().message == "calibrate_boost_controller: p_em must exceed p_t");
+  CHECK(physical.error().message == "the fit's own message");
   c.compensator_fit.parameters = test::empirical_compensator;
   CHECK(sim::make_compensator<EmpiricalCompensator<double>>(c));
 }
