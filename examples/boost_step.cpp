@@ -139,20 +139,18 @@ int print_held_range(const plant::MeanValueEngine& engine, const BoostStepOption
   return 0;
 }
 
-/// The compensator f_turb (`compensator`: "empirical" or "physical") as the experiment calibrates
+/// The compensator f_turb (the physical one if `physical`, else the empirical one) as the experiment calibrates
 /// it (over every engine speed of BoostCalibrationOptions), against the engine's steady states at the experiment's
 /// engine speed: wide open and at --load, at the calibration's wastegate positions. Its error there is the speed loop's
 /// to remove, and where f_turb^-1 at each steady state's own air flow returns nearly the same position for every speed,
 /// the path from the virtual speed to the wastegate has almost no gain.
-int print_compensator_error(const plant::MeanValueEngine& engine, const BoostStepOptions& o,
-                            const std::string& compensator) {
+int print_compensator_error(const plant::MeanValueEngine& engine, const BoostStepOptions& o, bool physical) {
   const BoostCalibrationOptions co;
   auto cal = calibrate_boost_controller(engine, o.plant.actuator, co);
   if (!cal) {
     std::fprintf(stderr, "boost_step: %s\n", cal.error().message.c_str());
     return 1;
   }
-  const bool physical = compensator == "physical";
   auto print = [&](const auto& comp, const PositionError& error) {
     std::printf(
         "%s compensator %s, fitted on %zu steady states at %zu engine speeds\n"
@@ -166,9 +164,7 @@ int print_compensator_error(const plant::MeanValueEngine& engine, const BoostSte
     if (o.air_per_rev > 0) loads.push_back(o.air_per_rev);
     for (const double load : loads)
       for (const auto& p : plant::load_line(engine, sim::detail::engine_speed_of(o), load, co.positions)) {
-        const CompensatorInput<double> op{units::kg_per_s(p.air_flow), units::kg_per_s(p.fuel_flow),
-                                          units::Pa(ambient.ambient_pressure),
-                                          units::kelvin(ambient.ambient_temperature)};
+        const auto op = compensator_input(physical_compensator_sample(p, ambient));
         const double model = comp.speed(units::Ratio<double>::from_value(p.wastegate), op).value();
         const double back = comp.inverse(units::rad_per_s(p.turbo_speed), op).position.value();
         if (load > 0)
@@ -179,22 +175,21 @@ int print_compensator_error(const plant::MeanValueEngine& engine, const BoostSte
                     p.air_flow, p.turbo_speed, model, model - p.turbo_speed, back);
       }
   };
-  auto report = [&](const auto& comp, const PositionError& error) -> int {
-    if (!comp) {
-      std::fprintf(stderr, "boost_step: %s\n", comp.error().message.c_str());
-      return 1;
-    }
-    print(*comp, error);
-    return 0;
+  auto fail = [](const Error& e) {
+    std::fprintf(stderr, "boost_step: %s\n", e.message.c_str());
+    return 1;
   };
   if (physical) {
-    if (!cal->physical_compensator_fit) {
-      std::fprintf(stderr, "boost_step: %s\n", cal->physical_compensator_fit.error().message.c_str());
-      return 1;
-    }
-    return report(make_compensator<PhysicalCompensator<double>>(*cal), cal->physical_compensator_fit->error);
+    // a compensator here means its fit succeeded (make_compensator returns the fit's error otherwise)
+    const auto comp = make_compensator<PhysicalCompensator<double>>(*cal);
+    if (!comp) return fail(comp.error());
+    print(*comp, cal->physical_compensator_fit->error);
+  } else {
+    const auto comp = make_compensator<EmpiricalCompensator<double>>(*cal);
+    if (!comp) return fail(comp.error());
+    print(*comp, cal->compensator_fit.error);
   }
-  return report(make_compensator<EmpiricalCompensator<double>>(*cal), cal->compensator_fit.error);
+  return 0;
 }
 
 /// On stderr, the first run that stepped before the throttle's loop held its air mass.
@@ -242,7 +237,7 @@ struct Experiment {
 /// the named cascades (set point, F_boost), optionally the feedback speed loop, and the baseline.
 std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, const BoostStepOptions& o,
                                          const BoostTuning& tuning, const BaselineTuning& baseline_tuning,
-                                         PhysicalSetpointData setpoint_data, const std::string& compensator,
+                                         PhysicalSetpointData setpoint_data, bool physical_f_turb,
                                          const std::vector<std::pair<std::string, std::string>>& cascades,
                                          bool feedback_row, bool verbose) {
   BoostCalibrationOptions co;
@@ -271,7 +266,7 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
                                       : "the compressor map");
     std::printf("  empirical compensator: %zu steady states, position error mean %.3f, max %.3f\n",
                 cal->compensator_samples, cal->compensator_fit.error.mean, cal->compensator_fit.error.max);
-    if (compensator == "physical" && cal->physical_compensator_fit)
+    if (physical_f_turb && cal->physical_compensator_fit)
       std::printf("  physical compensator: the same steady states, position error mean %.3f, max %.3f\n",
                   cal->physical_compensator_fit->error.mean, cal->physical_compensator_fit->error.max);
     std::printf(
@@ -316,45 +311,48 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
     x.rows.push_back({name, std::move(*r)});
     return true;
   };
-  // the named set point and F_boost, with the chosen f_turb
-  auto run_with = [&](const std::string& name, const std::string& sp, bool integrator, auto comp) -> bool {
-    using Comp = typename decltype(comp)::type;
-    if (sp == "physical")
-      return integrator
-                 ? run_cascade(name, std::type_identity<ThesisCascade<PhysicalSetpoint<double>, Integrator, Comp>>{})
-                 : run_cascade(name, std::type_identity<ThesisCascade<PhysicalSetpoint<double>, Imc, Comp>>{});
-    if (sp == "map")
-      return integrator ? run_cascade(name, std::type_identity<ThesisCascade<MapTable, Integrator, Comp>>{})
-                        : run_cascade(name, std::type_identity<ThesisCascade<MapTable, Imc, Comp>>{});
-    if (sp == "zero-slope")
-      return integrator
-                 ? run_cascade(name, std::type_identity<ThesisCascade<ZeroSlopeSetpoint<double>, Integrator, Comp>>{})
-                 : run_cascade(name, std::type_identity<ThesisCascade<ZeroSlopeSetpoint<double>, Imc, Comp>>{});
-    std::fprintf(stderr, "boost_step: --setpoint is physical, map or zero-slope\n");
-    return false;
+  // f(std::type_identity<the chosen f_turb>), and what the cascades' names say of it
+  auto with_f_turb = [&](auto f) -> bool {
+    return physical_f_turb ? f(std::type_identity<PhysicalCompensator<double>>{})
+                           : f(std::type_identity<EmpiricalCompensator<double>>{});
   };
+  const std::string f_turb_name = physical_f_turb ? " (physical f_turb)" : "";
+  // the named set point and F_boost, with the chosen f_turb
   auto run_named = [&](const std::string& sp, const std::string& fb) -> bool {
-    const std::string name = "cascade " + sp + " + " + fb + (compensator == "physical" ? " (physical f_turb)" : "");
+    const std::string name = "cascade " + sp + " + " + fb + f_turb_name;
     if (fb != "integrator" && fb != "imc") {
       std::fprintf(stderr, "boost_step: --boost is integrator or imc\n");
       return false;
     }
-    return compensator == "physical"
-               ? run_with(name, sp, fb == "integrator", std::type_identity<PhysicalCompensator<double>>{})
-               : run_with(name, sp, fb == "integrator", std::type_identity<EmpiricalCompensator<double>>{});
+    const bool integrator = fb == "integrator";
+    return with_f_turb([&](auto comp) {
+      using Comp = typename decltype(comp)::type;
+      if (sp == "physical")
+        return integrator
+                   ? run_cascade(name, std::type_identity<ThesisCascade<PhysicalSetpoint<double>, Integrator, Comp>>{})
+                   : run_cascade(name, std::type_identity<ThesisCascade<PhysicalSetpoint<double>, Imc, Comp>>{});
+      if (sp == "map")
+        return integrator ? run_cascade(name, std::type_identity<ThesisCascade<MapTable, Integrator, Comp>>{})
+                          : run_cascade(name, std::type_identity<ThesisCascade<MapTable, Imc, Comp>>{});
+      if (sp == "zero-slope")
+        return integrator
+                   ? run_cascade(name, std::type_identity<ThesisCascade<ZeroSlopeSetpoint<double>, Integrator, Comp>>{})
+                   : run_cascade(name, std::type_identity<ThesisCascade<ZeroSlopeSetpoint<double>, Imc, Comp>>{});
+      std::fprintf(stderr, "boost_step: --setpoint is physical, map or zero-slope\n");
+      return false;
+    });
   };
   for (const auto& [sp, fb] : cascades)
     if (!run_named(sp, fb)) return std::nullopt;
   // the default cascade's variants of --all, with the chosen f_turb
-  auto run_variants = [&](auto comp) -> bool {
-    using Comp = typename decltype(comp)::type;
-    const std::string f_turb = compensator == "physical" ? " (physical f_turb)" : "";
-    return run_cascade("physical + imc, requested m_c,SP" + f_turb, std::type_identity<RequestedFlowCascade<Comp>>{}) &&
-           run_cascade("physical + imc, measured m_a" + f_turb, std::type_identity<MeasuredFlowCascade<Comp>>{}) &&
-           run_cascade("physical + imc, Fig. 4.20 loop" + f_turb, std::type_identity<FeedbackCascade<Comp>>{});
-  };
-  if (feedback_row && !(compensator == "physical" ? run_variants(std::type_identity<PhysicalCompensator<double>>{})
-                                                  : run_variants(std::type_identity<EmpiricalCompensator<double>>{})))
+  if (feedback_row && !with_f_turb([&](auto comp) {
+        using Comp = typename decltype(comp)::type;
+        return run_cascade("physical + imc, requested m_c,SP" + f_turb_name,
+                           std::type_identity<RequestedFlowCascade<Comp>>{}) &&
+               run_cascade("physical + imc, measured m_a" + f_turb_name,
+                           std::type_identity<MeasuredFlowCascade<Comp>>{}) &&
+               run_cascade("physical + imc, Fig. 4.20 loop" + f_turb_name, std::type_identity<FeedbackCascade<Comp>>{});
+      }))
     return std::nullopt;
 
   auto baseline = make_baseline(*cal, baseline_tuning);
@@ -382,7 +380,7 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
 
 /// The sweep: one row per experiment and controller, to `path` and to stdout.
 int run_sweep(const plant::MeanValueEngine& engine, const BoostStepOptions& base, const BoostTuning& tuning,
-              const BaselineTuning& baseline_tuning, PhysicalSetpointData setpoint_data, const std::string& compensator,
+              const BaselineTuning& baseline_tuning, PhysicalSetpointData setpoint_data, bool physical_f_turb,
               const std::string& path) {
   struct Step {
     double rpm, load, from, to;
@@ -412,7 +410,7 @@ int run_sweep(const plant::MeanValueEngine& engine, const BoostStepOptions& base
     o.air_per_rev = s.load;
     o.boost_before = s.from;
     o.boost_after = s.to;
-    auto x = run_experiment(engine, o, tuning, baseline_tuning, setpoint_data, compensator, cascades, false, false);
+    auto x = run_experiment(engine, o, tuning, baseline_tuning, setpoint_data, physical_f_turb, cascades, false, false);
     if (!x) {
       std::fclose(f);
       return 1;
@@ -444,8 +442,8 @@ int main(int argc, char** argv) {
   o.air_per_rev = 1.59e-3;
   o.boost_before = 170e3;
   o.boost_after = 210e3;
-  std::string out = ".", setpoint = "physical", boost = "imc", compensator = "empirical";
-  bool json = false, all = false, sweep = false, held_range = false, compensator_error = false;
+  std::string out = ".", setpoint = "physical", boost = "imc";
+  bool json = false, all = false, sweep = false, held_range = false, compensator_error = false, physical_f_turb = false;
   BoostTuning tuning;
   BaselineTuning baseline_tuning;
   PhysicalSetpointData setpoint_data = PhysicalSetpointData::compressor_map;
@@ -498,11 +496,12 @@ int main(int argc, char** argv) {
       }
       setpoint_data = v == "map" ? PhysicalSetpointData::compressor_map : PhysicalSetpointData::engine_steady_states;
     } else if (a == "--compensator" && has) {
-      compensator = argv[++i];
-      if (compensator != "empirical" && compensator != "physical") {
+      const std::string v = argv[++i];
+      if (v != "empirical" && v != "physical") {
         std::fprintf(stderr, "boost_step: --compensator is empirical or physical\n");
         return 2;
       }
+      physical_f_turb = v == "physical";
     } else if (a == "--tc-baseline" && has)
       baseline_tuning.closed_loop_time_constant = units::seconds(std::atof(argv[++i]));
     else {
@@ -526,14 +525,15 @@ int main(int argc, char** argv) {
   }
   const plant::MeanValueEngine engine;
   if (held_range) return print_held_range(engine, o);
-  if (compensator_error) return print_compensator_error(engine, o, compensator);
-  if (sweep) return run_sweep(engine, o, tuning, baseline_tuning, setpoint_data, compensator, out + "/boost_sweep.csv");
+  if (compensator_error) return print_compensator_error(engine, o, physical_f_turb);
+  if (sweep)
+    return run_sweep(engine, o, tuning, baseline_tuning, setpoint_data, physical_f_turb, out + "/boost_sweep.csv");
   std::vector<std::pair<std::string, std::string>> cascades{{setpoint, boost}};
   if (all)
     for (const char* sp : {"physical", "map", "zero-slope"})
       for (const char* fb : {"integrator", "imc"})
         if (sp != setpoint || fb != boost) cascades.emplace_back(sp, fb);
-  auto x = run_experiment(engine, o, tuning, baseline_tuning, setpoint_data, compensator, cascades, all, !json);
+  auto x = run_experiment(engine, o, tuning, baseline_tuning, setpoint_data, physical_f_turb, cascades, all, !json);
   if (!x) return 1;
   const auto& rows = x->rows;
   const auto& limit = x->limit;

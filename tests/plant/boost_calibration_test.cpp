@@ -22,17 +22,6 @@ namespace {
 constexpr double rpm_to_rad = std::numbers::pi / 30.0;
 const std::vector<double> positions{0.0, 0.03, 0.06, 0.1, 0.15, 0.2, 0.3};
 
-PhysicalCompensatorSample sample_of(const LoadPoint& p, const EngineInput& ambient) {
-  return {p.wastegate,
-          units::kg_per_s(p.air_flow),
-          units::kg_per_s(p.fuel_flow),
-          units::rad_per_s(p.turbo_speed),
-          units::Pa(ambient.ambient_pressure),
-          units::kelvin(ambient.ambient_temperature),
-          units::kelvin(p.exhaust_manifold_temperature),
-          units::Pa(p.turbine_outlet_pressure),
-          units::Pa(p.exhaust_manifold_pressure)};
-}
 }  // namespace
 
 TEST_CASE("a steady state at load holds its load and carries the engine's p_ic, p_em, T_em and p_t",
@@ -70,7 +59,8 @@ TEST_CASE("the physical compensator fitted on the engine's wide-open steady stat
   const EngineInput ambient;
   std::vector<PhysicalCompensatorSample> samples;
   for (double rpm : {2000.0, 4000.0, 5000.0})
-    for (const auto& p : load_line(engine, rpm * rpm_to_rad, 0.0, positions)) samples.push_back(sample_of(p, ambient));
+    for (const auto& p : load_line(engine, rpm * rpm_to_rad, 0.0, positions))
+      samples.push_back(sim::physical_compensator_sample(p, ambient));
   REQUIRE(samples.size() == 3 * positions.size());
   const auto fit =
       fit_physical_compensator(samples, engine.turbine(), units::rad_per_s(engine.parameters().turbo_speed_limit));
@@ -85,8 +75,8 @@ TEST_CASE("the physical compensator fitted on the engine's wide-open steady stat
   const auto line = load_line(engine, 3000.0 * rpm_to_rad, 0.0, {0.0, 0.06, 0.1, 0.15});
   REQUIRE(line.size() == 4);
   for (const auto& p : line) {
-    const auto s = sample_of(p, ambient);
-    const CompensatorInput<double> op{s.air_flow, s.fuel_flow, s.ambient_pressure, s.ambient_temperature};
+    const auto s = sim::physical_compensator_sample(p, ambient);
+    const auto op = compensator_input(s);
     INFO("position " << p.wastegate << ", turbo speed " << p.turbo_speed << " rad/s");
     CHECK(comp->speed(units::Ratio<double>::from_value(p.wastegate), op).value() ==
           Approx(p.turbo_speed).epsilon(0.025));

@@ -40,6 +40,11 @@ struct PhysicalCompensatorSample {
   units::Pressure<double> p_em;     ///< before the turbine
 };
 
+/// A sample's operating point: what f_turb and f_turb^-1 read of it at run time.
+[[nodiscard]] inline CompensatorInput<double> compensator_input(const PhysicalCompensatorSample& s) noexcept {
+  return {s.air_flow, s.fuel_flow, s.ambient_pressure, s.ambient_temperature};
+}
+
 template <class Turbine, std::size_t Degree = 1>
 struct PhysicalCompensatorFit {
   PhysicalCompensatorParameters<Turbine, Degree> parameters;
@@ -153,9 +158,7 @@ template <std::size_t Degree = 1, class Turbine>
   fit.pressure_ratio = detail::relative_error(pi_mod, pi_dat);
   auto comp = design_physical_compensator<double>(p);
   if (!comp) return make_error(comp.error().code, fn + "the fitted parameters are not usable: " + comp.error().message);
-  fit.error = position_error(*comp, samples, [](const PhysicalCompensatorSample& s) {
-    return CompensatorInput<double>{s.air_flow, s.fuel_flow, s.ambient_pressure, s.ambient_temperature};
-  });
+  fit.error = position_error(*comp, samples, [](const PhysicalCompensatorSample& s) { return compensator_input(s); });
   return fit;
 }
 

@@ -91,6 +91,21 @@ struct BoostCalibration {
   }
 };
 
+/// The physical compensator's sample (4.28)-(4.32) of a steady state at load, in the ambient
+/// conditions it was taken in.
+[[nodiscard]] inline PhysicalCompensatorSample physical_compensator_sample(const plant::LoadPoint& p,
+                                                                           const plant::EngineInput& ambient) {
+  return {p.wastegate,
+          units::kg_per_s(p.air_flow),
+          units::kg_per_s(p.fuel_flow),
+          units::rad_per_s(p.turbo_speed),
+          units::Pa(ambient.ambient_pressure),
+          units::kelvin(ambient.ambient_temperature),
+          units::kelvin(p.exhaust_manifold_temperature),
+          units::Pa(p.turbine_outlet_pressure),
+          units::Pa(p.exhaust_manifold_pressure)};
+}
+
 [[nodiscard]] inline Expected<BoostCalibration> calibrate_boost_controller(const plant::MeanValueEngine& engine,
                                                                            const plant::ElectricActuatorParameters& actuator,
                                                                            const BoostCalibrationOptions& o = {}) {
@@ -132,11 +147,7 @@ struct BoostCalibration {
     for (double load : o.loads)
       for (const auto& p : plant::load_line(engine, w, load, o.positions)) {
         samples.push_back({p.wastegate, units::kg_per_s(p.air_flow), units::rad_per_s(p.turbo_speed)});
-        physical_samples.push_back({p.wastegate, units::kg_per_s(p.air_flow), units::kg_per_s(p.fuel_flow),
-                                    units::rad_per_s(p.turbo_speed), units::Pa(ambient.ambient_pressure),
-                                    units::kelvin(ambient.ambient_temperature),
-                                    units::kelvin(p.exhaust_manifold_temperature), units::Pa(p.turbine_outlet_pressure),
-                                    units::Pa(p.exhaust_manifold_pressure)});
+        physical_samples.push_back(physical_compensator_sample(p, ambient));
         setpoint_point(p);
       }
     if (engine_fit && std::find(o.loads.begin(), o.loads.end(), 0.0) == o.loads.end())
