@@ -107,6 +107,21 @@ if(SPOOL_BUILD_TESTS)
                          PASS_REGULAR_EXPRESSION
                          "120 -> 160 kPa +cascade physical \\+ imc .* misses: settling 1\\.3[0-9]+ s")
   endif()
+  # the rise phase (docs/cascade/boost_controller.md, "A rise phase"): the sweep with its
+  # configuration, and the goals checked on its rows
+  if(Python3_Interpreter_FOUND)
+    file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/rise_phase)
+    add_test(NAME example.boost_sweep_rise_phase
+             COMMAND boost_step --sweep --rise-phase --setpoint-data engine --tc-boost 0.45
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/rise_phase)
+    set_tests_properties(example.boost_sweep_rise_phase PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*boost_sweep.csv"
+                         LABELS "example;sweep" FIXTURES_SETUP boost_sweep_rise_csv)
+    add_test(NAME example.boost_goals_rise_phase
+             COMMAND Python3::Interpreter ${goals} --csv ${CMAKE_CURRENT_BINARY_DIR}/rise_phase/boost_sweep.csv)
+    set_tests_properties(example.boost_goals_rise_phase PROPERTIES FIXTURES_REQUIRED boost_sweep_rise_csv
+                         LABELS "example;sweep" PASS_REGULAR_EXPRESSION
+                         "physical \\+ imc \\(rise phase\\): every goal met on 7 of 7.*map \\+ imc \\(rise phase\\): every goal met on 4 of 7")
+  endif()
   # the physical set point fitted to the engine's steady states instead of the compressor map; in
   # the sweep label, which the sanitizer preset leaves out: example.boost_step runs the same code
   # there but for the fit's data

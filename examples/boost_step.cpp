@@ -8,17 +8,19 @@
 //              [--boost imc|integrator] [--all] [--sweep] [--json] [--out DIR]
 //              [--tc-speed S] [--tc-boost S] [--kb K] [--band RAD_S] [--pi 0|1] [--tc-baseline S]
 //              [--throttle-kp KP] [--throttle-ti S] [--setpoint-data map|engine] [--held-range]
-//              [--compensator-error] [--compensator empirical|physical]
+//              [--compensator-error] [--compensator empirical|physical] [--rise-phase]
+//              [--rise-horizon S] [--rise-threshold KPA]
 //
 // --load in g per revolution (0: wide-open throttle), --from/--to in kPa. --all runs every set
 // point with each F_boost, then the default cascade with f_turb at the air flow at the requested
 // boost and at the measured air flow, and the thesis' feedback speed loop (Fig. 4.20, f_turb at
 // the measured air flow). The tuning options override BoostTuning's (design_boost_controller.hpp) and
-// BaselineTuning's defaults. --setpoint-data chooses what the physical set point (4.13) is fitted
-// to (PhysicalSetpointData, sim/boost_design.hpp): the compressor map (the default) or the engine's
-// steady states. Prints a table (or, with --json, one JSON object), writes
-// boost_step.csv (the first cascade), boost_step_baseline.csv, boost_step_limit.csv and
-// boost_step.png.
+// BaselineTuning's defaults. --rise-phase gives every cascade's F_boost the rise phase
+// (WithRisePhase, cascade/rise_phase.hpp; the names say "(rise phase)"), with the horizon
+// --rise-horizon (BoostTuning::rise_horizon, 55 ms) and --rise-threshold. --setpoint-data chooses what the physical set
+// point (4.13) is fitted to (PhysicalSetpointData, sim/boost_design.hpp): the compressor map (the default) or the
+// engine's steady states. Prints a table (or, with --json, one JSON object), writes boost_step.csv (the first cascade),
+// boost_step_baseline.csv, boost_step_limit.csv and boost_step.png.
 // --sweep runs the steps of the sweep (wide-open throttle, steps of 40, 60 and 80 kPa at 2000 and
 // 3000 rpm, and the thesis' 170 -> 210 kPa at 3000 rpm and 1.59 g/rev), each with the
 // three set points (IMC F_boost) and the baseline, and writes one row per step and controller to
@@ -33,6 +35,7 @@
 // open and at --load. --compensator physical puts the physical compensator (4.28)-(4.32), fitted
 // on the same steady states, in the empirical one's place as f_turb, for every cascade and for
 // --compensator-error.
+#include <spool/cascade/rise_phase.hpp>
 #include <spool/sim/boost_design.hpp>
 #include <spool/sim/boost_step.hpp>
 
@@ -59,19 +62,19 @@ using Imc = Pid<double, units::si::pressure, units::si::angular_velocity>;
 template <class F1, class FBoost, class Comp>
 using ThesisCascade = BoostController<F1, FBoost, Comp>;
 /// the default cascade with f_turb at the air flow at the requested boost, as f1
-template <class Comp>
+template <class Comp, class FBoost = Imc>
 using RequestedFlowCascade =
-    BoostController<PhysicalSetpoint<double>, Imc, Comp, WastegateServo<double>, 10, EcuSignals<double>,
+    BoostController<PhysicalSetpoint<double>, FBoost, Comp, WastegateServo<double>, 10, EcuSignals<double>,
                     SpeedLoopStructure::reference_feedforward, CompensatorAirFlow::requested>;
 /// the default cascade with f_turb at the measured air flow, as in the thesis
-template <class Comp>
+template <class Comp, class FBoost = Imc>
 using MeasuredFlowCascade =
-    BoostController<PhysicalSetpoint<double>, Imc, Comp, WastegateServo<double>, 10, EcuSignals<double>,
+    BoostController<PhysicalSetpoint<double>, FBoost, Comp, WastegateServo<double>, 10, EcuSignals<double>,
                     SpeedLoopStructure::reference_feedforward, CompensatorAirFlow::measured>;
 /// the thesis' speed loop of Fig. 4.20 as published (feedback only, back-calculation through
 /// f_turb, f_turb at the measured air flow)
-template <class Comp>
-using FeedbackCascade = BoostController<PhysicalSetpoint<double>, Imc, Comp, WastegateServo<double>, 10,
+template <class Comp, class FBoost = Imc>
+using FeedbackCascade = BoostController<PhysicalSetpoint<double>, FBoost, Comp, WastegateServo<double>, 10,
                                         EcuSignals<double>, SpeedLoopStructure::feedback, CompensatorAirFlow::measured>;
 
 struct Row {
@@ -237,7 +240,7 @@ struct Experiment {
 /// the named cascades (set point, F_boost), optionally the feedback speed loop, and the baseline.
 std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, const BoostStepOptions& o,
                                          const BoostTuning& tuning, const BaselineTuning& baseline_tuning,
-                                         PhysicalSetpointData setpoint_data, bool physical_f_turb,
+                                         PhysicalSetpointData setpoint_data, bool physical_f_turb, bool rise_phase,
                                          const std::vector<std::pair<std::string, std::string>>& cascades,
                                          bool feedback_row, bool verbose) {
   BoostCalibrationOptions co;
@@ -311,47 +314,57 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
     x.rows.push_back({name, std::move(*r)});
     return true;
   };
-  // f(std::type_identity<the chosen f_turb>), and what the cascades' names say of it
+  // f(std::type_identity<the chosen f_turb>)
   auto with_f_turb = [&](auto f) -> bool {
     return physical_f_turb ? f(std::type_identity<PhysicalCompensator<double>>{})
                            : f(std::type_identity<EmpiricalCompensator<double>>{});
   };
-  const std::string f_turb_name = physical_f_turb ? " (physical f_turb)" : "";
+  // f(std::type_identity<F_boost>) for F_boost alone or with the rise phase (--rise-phase)
+  auto with_rise = [&](auto f_boost, auto f) -> bool {
+    using FB = typename decltype(f_boost)::type;
+    return rise_phase ? f(std::type_identity<WithRisePhase<FB>>{}) : f(f_boost);
+  };
+  // what the cascades' names say of the chosen f_turb and F_boost
+  const std::string variant_name =
+      std::string(physical_f_turb ? " (physical f_turb)" : "") + (rise_phase ? " (rise phase)" : "");
   // the named set point and F_boost, with the chosen f_turb
   auto run_named = [&](const std::string& sp, const std::string& fb) -> bool {
-    const std::string name = "cascade " + sp + " + " + fb + f_turb_name;
+    const std::string name = "cascade " + sp + " + " + fb + variant_name;
     if (fb != "integrator" && fb != "imc") {
       std::fprintf(stderr, "boost_step: --boost is integrator or imc\n");
       return false;
     }
-    const bool integrator = fb == "integrator";
-    return with_f_turb([&](auto comp) {
-      using Comp = typename decltype(comp)::type;
-      if (sp == "physical")
-        return integrator
-                   ? run_cascade(name, std::type_identity<ThesisCascade<PhysicalSetpoint<double>, Integrator, Comp>>{})
-                   : run_cascade(name, std::type_identity<ThesisCascade<PhysicalSetpoint<double>, Imc, Comp>>{});
-      if (sp == "map")
-        return integrator ? run_cascade(name, std::type_identity<ThesisCascade<MapTable, Integrator, Comp>>{})
-                          : run_cascade(name, std::type_identity<ThesisCascade<MapTable, Imc, Comp>>{});
-      if (sp == "zero-slope")
-        return integrator
-                   ? run_cascade(name, std::type_identity<ThesisCascade<ZeroSlopeSetpoint<double>, Integrator, Comp>>{})
-                   : run_cascade(name, std::type_identity<ThesisCascade<ZeroSlopeSetpoint<double>, Imc, Comp>>{});
+    if (sp != "physical" && sp != "map" && sp != "zero-slope") {
       std::fprintf(stderr, "boost_step: --setpoint is physical, map or zero-slope\n");
       return false;
+    }
+    auto named = [&](auto comp, auto f_boost) {
+      using Comp = typename decltype(comp)::type;
+      using FB = typename decltype(f_boost)::type;
+      if (sp == "physical")
+        return run_cascade(name, std::type_identity<ThesisCascade<PhysicalSetpoint<double>, FB, Comp>>{});
+      if (sp == "map") return run_cascade(name, std::type_identity<ThesisCascade<MapTable, FB, Comp>>{});
+      return run_cascade(name, std::type_identity<ThesisCascade<ZeroSlopeSetpoint<double>, FB, Comp>>{});
+    };
+    return with_f_turb([&](auto comp) {
+      return fb == "integrator" ? with_rise(std::type_identity<Integrator>{}, [&](auto f) { return named(comp, f); })
+                                : with_rise(std::type_identity<Imc>{}, [&](auto f) { return named(comp, f); });
     });
   };
   for (const auto& [sp, fb] : cascades)
     if (!run_named(sp, fb)) return std::nullopt;
   // the default cascade's variants of --all, with the chosen f_turb
   if (feedback_row && !with_f_turb([&](auto comp) {
-        using Comp = typename decltype(comp)::type;
-        return run_cascade("physical + imc, requested m_c,SP" + f_turb_name,
-                           std::type_identity<RequestedFlowCascade<Comp>>{}) &&
-               run_cascade("physical + imc, measured m_a" + f_turb_name,
-                           std::type_identity<MeasuredFlowCascade<Comp>>{}) &&
-               run_cascade("physical + imc, Fig. 4.20 loop" + f_turb_name, std::type_identity<FeedbackCascade<Comp>>{});
+        return with_rise(std::type_identity<Imc>{}, [&](auto f_boost) {
+          using Comp = typename decltype(comp)::type;
+          using FB = typename decltype(f_boost)::type;
+          return run_cascade("physical + imc, requested m_c,SP" + variant_name,
+                             std::type_identity<RequestedFlowCascade<Comp, FB>>{}) &&
+                 run_cascade("physical + imc, measured m_a" + variant_name,
+                             std::type_identity<MeasuredFlowCascade<Comp, FB>>{}) &&
+                 run_cascade("physical + imc, Fig. 4.20 loop" + variant_name,
+                             std::type_identity<FeedbackCascade<Comp, FB>>{});
+        });
       }))
     return std::nullopt;
 
@@ -381,7 +394,7 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
 /// The sweep: one row per experiment and controller, to `path` and to stdout.
 int run_sweep(const plant::MeanValueEngine& engine, const BoostStepOptions& base, const BoostTuning& tuning,
               const BaselineTuning& baseline_tuning, PhysicalSetpointData setpoint_data, bool physical_f_turb,
-              const std::string& path) {
+              bool rise_phase, const std::string& path) {
   struct Step {
     double rpm, load, from, to;
   };
@@ -410,7 +423,8 @@ int run_sweep(const plant::MeanValueEngine& engine, const BoostStepOptions& base
     o.air_per_rev = s.load;
     o.boost_before = s.from;
     o.boost_after = s.to;
-    auto x = run_experiment(engine, o, tuning, baseline_tuning, setpoint_data, physical_f_turb, cascades, false, false);
+    auto x = run_experiment(engine, o, tuning, baseline_tuning, setpoint_data, physical_f_turb, rise_phase, cascades,
+                            false, false);
     if (!x) {
       std::fclose(f);
       return 1;
@@ -444,6 +458,7 @@ int main(int argc, char** argv) {
   o.boost_after = 210e3;
   std::string out = ".", setpoint = "physical", boost = "imc";
   bool json = false, all = false, sweep = false, held_range = false, compensator_error = false, physical_f_turb = false;
+  bool rise_phase = false;
   BoostTuning tuning;
   BaselineTuning baseline_tuning;
   PhysicalSetpointData setpoint_data = PhysicalSetpointData::compressor_map;
@@ -486,6 +501,12 @@ int main(int argc, char** argv) {
       o.throttle.Ti = std::atof(argv[++i]);
     else if (a == "--band" && has)
       tuning.inner_band = units::rad_per_s(std::atof(argv[++i]));
+    else if (a == "--rise-phase")
+      rise_phase = true;
+    else if (a == "--rise-horizon" && has)
+      tuning.rise_horizon = units::seconds(std::atof(argv[++i]));
+    else if (a == "--rise-threshold" && has)
+      tuning.rise_threshold = units::kPa(std::atof(argv[++i]));
     else if (a == "--pi" && has)
       tuning.speed_derivative = std::atoi(argv[++i]) == 0;
     else if (a == "--setpoint-data" && has) {
@@ -527,13 +548,15 @@ int main(int argc, char** argv) {
   if (held_range) return print_held_range(engine, o);
   if (compensator_error) return print_compensator_error(engine, o, physical_f_turb);
   if (sweep)
-    return run_sweep(engine, o, tuning, baseline_tuning, setpoint_data, physical_f_turb, out + "/boost_sweep.csv");
+    return run_sweep(engine, o, tuning, baseline_tuning, setpoint_data, physical_f_turb, rise_phase,
+                     out + "/boost_sweep.csv");
   std::vector<std::pair<std::string, std::string>> cascades{{setpoint, boost}};
   if (all)
     for (const char* sp : {"physical", "map", "zero-slope"})
       for (const char* fb : {"integrator", "imc"})
         if (sp != setpoint || fb != boost) cascades.emplace_back(sp, fb);
-  auto x = run_experiment(engine, o, tuning, baseline_tuning, setpoint_data, physical_f_turb, cascades, all, !json);
+  auto x = run_experiment(engine, o, tuning, baseline_tuning, setpoint_data, physical_f_turb, rise_phase, cascades, all,
+                          !json);
   if (!x) return 1;
   const auto& rows = x->rows;
   const auto& limit = x->limit;

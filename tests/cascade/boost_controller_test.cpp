@@ -16,7 +16,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <tuple>
 #include <type_traits>
+#include <utility>
 
 using namespace spool;
 using namespace spool::test;
@@ -111,6 +113,124 @@ TEST_CASE("an IMC F_boost at the ceiling does not wind up", "[cascade][boost_loo
   CHECK(y.turbo_speed_reference.value() < ceiling);
 }
 
+namespace {
+// The rise phase in the outer loop: the zero-slope set point, an IMC PI F_boost (Kp 0.05 rad/s
+// per Pa, Ti 0.5 s, 10 ms) with K_p = 20 Pa per rad/s, T_h = 50 ms, a 10 kPa threshold, 5 samples.
+using RiseFBoost = WithRisePhase<Imc<double>>;
+using RiseLoop = BoostLoop<ZeroSlopeSetpoint<double>, RiseFBoost>;
+constexpr double rise_ts = 0.01, rise_kp = 20.0, rise_horizon = 0.05;
+Imc<double> rise_pid() {
+  return design_pid<double, units::si::pressure, units::si::angular_velocity>(
+             {0.05, 0.5, 0.0}, PidOptions{units::seconds(rise_ts), 0.1, -4000.0, 4000.0, false, 1.0})
+      .value();
+}
+RiseLoop rise_loop(double horizon = rise_horizon) {
+  return RiseLoop(zero_slope<double>(),
+                  RiseFBoost(rise_pid(), {rise_kp, units::seconds(horizon), units::kPa(10.0), units::seconds(rise_ts), 5}),
+                  units::rad_per_s(ceiling));
+}
+RiseLoop::input rise_input(double p_ref, double p) {
+  RiseLoop::input x{};
+  x.request = {units::Pressure<double>::from_value(p_ref), units::kg_per_s(0.1), units::kPa(100.0), units::kelvin(298.0)};
+  x.boost_pressure = units::Pressure<double>::from_value(p);
+  x.turbo_speed = units::rad_per_s(10000.0);
+  return x;
+}
+Imc<double>::input pid_input(double p_ref, double p) {
+  Imc<double>::input x{};
+  x.reference = units::Pressure<double>::from_value(p_ref);
+  x.measurement = units::Pressure<double>::from_value(p);
+  return x;
+}
+}  // namespace
+
+static_assert(assert_block<RiseFBoost>());
+static_assert(std::is_trivially_copyable_v<RiseController<float>>);
+
+TEST_CASE("the rise phase adds e / K_p with F_boost held until the boost's rate will cover the rest",
+          "[cascade][boost_loop][rise]") {
+  RiseLoop loop = rise_loop();
+  Imc<double> pid = rise_pid();  // F_boost stepped by hand as the phase says it is
+  REQUIRE(loop.correction().has_rise_phase());
+  for (int k = 0; k < 3; ++k) {  // settled at 150 kPa
+    (void)loop.step(rise_input(150e3, 150e3));
+    CHECK_FALSE(loop.correction().rising());
+    (void)pid.step(pid_input(150e3, 150e3));
+  }
+  // the request steps to 190 kPa, the boost rises by 2 kPa a sample (200 kPa/s once two samples
+  // have risen): the phase ends at the first j with e_j = 40 - 2 j kPa <= T_h 200 kPa/s = 10 kPa,
+  // j = 15
+  const double ff = zero_slope_speed(190e3, 100e3, 298.0);
+  for (int j = 0; j <= 15; ++j) {
+    CAPTURE(j);
+    const double p = 150e3 + 2e3 * j, e = 190e3 - p;
+    const auto y = loop.step(rise_input(190e3, p));
+    CHECK(y.feedforward.value() == Approx(ff).epsilon(1e-12));
+    if (j < 15) {
+      const double held = Imc<double>::command_of(pid.step_held(pid_input(190e3, p))).value();
+      CHECK(loop.correction().rising());
+      CHECK(y.turbo_speed_reference.value() == Approx(ff + held + e / rise_kp).epsilon(1e-12));
+      CHECK(loop.correction().inner().integrator() == 0.0);
+    } else {
+      const double stepped = Imc<double>::command_of(pid.step(pid_input(190e3, p))).value();
+      CHECK_FALSE(loop.correction().rising());
+      CHECK(y.correction.value() == Approx(stepped).epsilon(1e-12));
+      CHECK(y.turbo_speed_reference.value() == Approx(ff + stepped).epsilon(1e-12));
+      CHECK(loop.correction().inner().integrator() > 0.0);
+    }
+  }
+  // the same request goes on: no new phase however far the boost falls back
+  (void)loop.step(rise_input(190e3, 160e3));
+  CHECK_FALSE(loop.correction().rising());
+}
+
+TEST_CASE("a boost that stops rising ends the rise phase after its minimum samples", "[cascade][boost_loop][rise]") {
+  RiseLoop loop = rise_loop();
+  for (int k = 0; k < 3; ++k) (void)loop.step(rise_input(150e3, 150e3));
+  // the boost stays at 150 kPa: the phase's samples 1 to 5 hold, the sixth ends it
+  for (int j = 0; j < 5; ++j) {
+    (void)loop.step(rise_input(190e3, 150e3));
+    CHECK(loop.correction().rising());
+  }
+  (void)loop.step(rise_input(190e3, 150e3));
+  CHECK_FALSE(loop.correction().rising());
+}
+
+TEST_CASE("only a rising request above the threshold starts the rise phase, and a bad sample ends it",
+          "[cascade][boost_loop][rise]") {
+  RiseLoop loop = rise_loop();
+  auto rising_after = [&](double p_ref, double p) {
+    (void)loop.step(rise_input(p_ref, p));
+    return loop.correction().rising();
+  };
+  (void)loop.step(rise_input(150e3, 150e3));
+  CHECK_FALSE(rising_after(158e3, 150e3));  // 8 kPa above: below the threshold
+  CHECK_FALSE(rising_after(158e3, 140e3));  // 18 kPa above, the request unchanged
+  CHECK_FALSE(rising_after(150e3, 140e3));  // 10 kPa above, the request falling
+  CHECK(rising_after(175e3, 140e3));        // 35 kPa above, rising
+  // a non-finite boost pressure ends it; the reference stays finite within [0, ceiling]
+  const auto y = loop.step(rise_input(175e3, NAN));
+  CHECK_FALSE(loop.correction().rising());
+  CHECK(std::isfinite(y.turbo_speed_reference.value()));
+  CHECK(y.turbo_speed_reference.value() >= 0.0);
+  CHECK(y.turbo_speed_reference.value() <= ceiling);
+  CHECK(rising_after(185e3, 150e3));
+  loop.reset_correction();  // as the controller does while the servo searches
+  CHECK_FALSE(loop.correction().rising());
+  // with a horizon of 0 there is none: F_boost alone, to the bit
+  RiseLoop none = rise_loop(0.0);
+  BoostLoop<ZeroSlopeSetpoint<double>, Imc<double>> plain(zero_slope<double>(), rise_pid(), units::rad_per_s(ceiling));
+  CHECK_FALSE(none.correction().has_rise_phase());
+  for (auto [p_ref, p] : {std::pair{150e3, 150e3}, {190e3, 150e3}, {190e3, 160e3}, {190e3, 175e3}}) {
+    const double w = none.step(rise_input(p_ref, p)).turbo_speed_reference.value();
+    CHECK_FALSE(none.correction().rising());
+    auto in = BoostLoop<ZeroSlopeSetpoint<double>, Imc<double>>::input{};
+    in.request = rise_input(p_ref, p).request;
+    in.boost_pressure = units::Pressure<double>::from_value(p);
+    in.turbo_speed = units::rad_per_s(10000.0);
+    CHECK(w == plain.step(in).turbo_speed_reference.value());
+  }
+}
 
 TEMPLATE_TEST_CASE("until the servo has found its stops the loops wait at the open wastegate, then run every tenth step",
                    "[cascade][boost_controller]", float, double) {
@@ -230,10 +350,11 @@ TEMPLATE_TEST_CASE("f1 reads the air flow at the requested boost, not the achiev
   CHECK(std::abs(ff - physical_speed(180e3, 0.08)) > 0.03 * ff);  // 8 527 against 8 081 rad/s
 }
 
-TEMPLATE_TEST_CASE("the composed controller steps without allocating and stays in its limits for any input",
-                   "[cascade][boost_controller][hostile][alloc]", float, double) {
-  using T = TestType;
-  auto c = thesis_controller<T>();
+namespace {
+// Hostile and random signals into a started controller: no allocation, every output in its limits.
+template <class C>
+void hostile_run(C c) {
+  using T = typename C::scalar;
   plant::ElectricActuator actuator;
   start(c, actuator);
   const auto hostile = test::hostile_values<T>();
@@ -261,6 +382,15 @@ TEMPLATE_TEST_CASE("the composed controller steps without allocating and stays i
   }
   CHECK(guard.allocations() == 0);
   CHECK(in_limits);
+}
+}  // namespace
+
+TEMPLATE_TEST_CASE("the composed controller steps without allocating and stays in its limits for any input",
+                   "[cascade][boost_controller][hostile][alloc]", float, double) {
+  using T = TestType;
+  // the thesis' cascade, and the same with the rise phase around its F_boost
+  SECTION("without the rise phase") { hostile_run(thesis_controller<T>()); }
+  SECTION("with the rise phase") { hostile_run(rise_controller<T>()); }
 }
 
 TEST_CASE("design_boost_controller derives every gain by the IMC rules and names bad models", "[cascade][design]") {
@@ -303,6 +433,31 @@ TEST_CASE("design_boost_controller derives every gain by the IMC rules and names
   bad([](BoostPlantModels&, BoostTuning& x) { x.speed_time_constant = units::seconds(0.0); }, "closed-loop time constant Tc must be positive");
   bad([](BoostPlantModels&, BoostTuning& x) { x.correction_limit = 2.0; }, "correction limit");
   bad([](BoostPlantModels& x, BoostTuning&) { x.actuator.gain = 0.0; }, "motor gain K must be positive");
+
+  // the rise phase: none for a plain F_boost; around one, K_p from the boost model, the tuning's
+  // horizon and threshold, the slow period
+  CHECK(d.rise.horizon.value() == 0.0);
+  using CR = BoostController<ZeroSlopeSetpoint<double>, WithRisePhase<Imc<double>>, EmpiricalCompensator<double>>;
+  BoostTuning tr = t;
+  tr.rise_horizon = units::ms(60.0);
+  const auto dr = design_boost_controller<CR>(zero_slope<double>(), comp, m, tr).value();
+  CHECK(dr.controller.boost_loop().correction().has_rise_phase());
+  CHECK(dr.rise.boost_gain == 15.0);
+  CHECK(dr.rise.horizon.value() == Approx(0.06));
+  CHECK(dr.rise.threshold.value() == Approx(10e3));
+  CHECK(dr.rise.sample_time.value() == Approx(0.01));
+  REQUIRE(dr.boost_imc);  // F_boost inside it designed as without it
+  CHECK(dr.boost_imc->Kp == Approx(d.boost_imc->Kp));
+  for (auto [horizon, threshold, says] : {std::tuple{-0.01, 10e3, "rise horizon must be a positive time"},
+                                          {0.0, 10e3, "rise horizon must be a positive time"},
+                                          {0.05, 0.0, "rise threshold must be a positive pressure"}}) {
+    BoostTuning tt = t;
+    tt.rise_horizon = units::seconds(horizon);
+    tt.rise_threshold = units::Pressure<double>::from_value(threshold);
+    const auto r = design_boost_controller<CR>(zero_slope<double>(), comp, m, tt);
+    REQUIRE_FALSE(r);
+    CHECK_THAT(r.error().message, Catch::Contains(says));
+  }
 }
 
 TEST_CASE("the baseline is its table plus a PID on boost with a clamped integrator", "[cascade][baseline]") {

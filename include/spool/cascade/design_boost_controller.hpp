@@ -16,6 +16,9 @@
 //             when it is a ConditionalIntegrator: the pure integrator that gives the static
 //             loop K_p K_I / s the closed-loop time constant Tc_boost, the choice for an outer
 //             loop that is to remove the static error only, slower than the inner loops.
+//   rise:     for F_boost = WithRisePhase<Pid or ConditionalIntegrator> (rise_phase.hpp), the
+//             rise phase around the F_boost above: K_p from the boost model, T_h the tuning's
+//             rise_horizon, the samples at the slow period N Ts.
 //   servo:    design_wastegate_servo() (4.47)-(4.56) from the actuator's motor model (3.38).
 //   f1, f_turb: taken as given, from their fitting tools (setpoint/, compensator/).
 //
@@ -28,6 +31,7 @@
 #include <type_traits>
 
 #include "spool/cascade/boost_controller.hpp"
+#include "spool/cascade/rise_phase.hpp"
 #include "spool/control/conditional_integrator.hpp"
 #include "spool/control/imc.hpp"
 #include "spool/control/pid.hpp"
@@ -63,6 +67,10 @@ struct BoostTuning {
   /// F_boost stands still while |omega_ref - N_t| exceeds this (boost_loop.hpp); infinite: never
   units::AngularVelocity<double> inner_band = units::AngularVelocity<double>::from_value(200.0);
   double position_tolerance = 0.005;                           ///< of (4.26)
+  /// T_h of F_boost's rise phase (rise_phase.hpp), with K_p from the boost model; used by a
+  /// WithRisePhase F_boost only (55 ms: docs/cascade/boost_controller.md, "A rise phase")
+  units::Time<double> rise_horizon = units::ms(55.0);
+  units::Pressure<double> rise_threshold = units::kPa(10.0);   ///< a rising request this far above p_ic starts it
   WastegateServoOptions servo{};                               ///< its sample_time is set to fast_period
 };
 
@@ -75,6 +83,7 @@ struct BoostControllerDesign {
   double speed_delay = 0;                   ///< L the speed PID is designed for, s
   std::optional<PidParameters> boost_imc;   ///< F_boost of (4.24) when it is a Pid
   double boost_integral_gain = 0;           ///< K_I of (4.26), rad/s per Pa per s (Kp / Ti of the IMC PID otherwise)
+  RisePhaseParameters rise{};               ///< a WithRisePhase F_boost's parameters (otherwise its horizon 0: none)
   WastegateServoDesign servo;
 };
 
@@ -83,6 +92,10 @@ template <class C> struct is_conditional_integrator : std::false_type {};
 template <class T> struct is_conditional_integrator<ConditionalIntegrator<T, units::si::pressure, units::si::angular_velocity>> : std::true_type {};
 template <class C> struct is_boost_pid : std::false_type {};
 template <class T> struct is_boost_pid<Pid<T, units::si::pressure, units::si::angular_velocity>> : std::true_type {};
+template <class C> struct is_rise_phase : std::false_type {};
+template <class C> struct is_rise_phase<WithRisePhase<C>> : std::true_type {};
+template <class C> struct without_rise_phase { using type = C; };
+template <class C> struct without_rise_phase<WithRisePhase<C>> { using type = C; };
 }  // namespace detail
 
 /// Designs `Controller` (a BoostController) around the given set point f1 and compensator.
@@ -92,8 +105,10 @@ template <class Controller>
     const BoostPlantModels& m, const BoostTuning& t) {
   using T = typename Controller::scalar;
   using Correction = typename Controller::boost_loop_type::correction_type;
-  static_assert(detail::is_conditional_integrator<Correction>::value || detail::is_boost_pid<Correction>::value,
-                "design_boost_controller designs F_boost as ConditionalIntegrator<T> or Pid<T, pressure, angular_velocity>.");
+  using FBoost = typename detail::without_rise_phase<Correction>::type;
+  static_assert(detail::is_conditional_integrator<FBoost>::value || detail::is_boost_pid<FBoost>::value,
+                "design_boost_controller designs F_boost as ConditionalIntegrator<T> or Pid<T, pressure, angular_velocity>, "
+                "or either in WithRisePhase.");
   const std::string fn = "design_boost_controller: ";
   const double ts = t.fast_period.value(), slow = ts * Controller::slow_divider, ceiling = t.speed_ceiling.value();
   const double Kp_boost = m.boost.K, Tp = m.boost.T, Tt = m.speed.T, Lt = m.speed.L;
@@ -106,6 +121,13 @@ template <class Controller>
   if (!(Kp_boost > 0)) return make_error(Errc::invalid_argument, fn + "the boost gain K_p (Pa per rad/s) must be positive");
   if (!(t.correction_limit > 0 && t.correction_limit <= 1))
     return make_error(Errc::invalid_argument, fn + "the correction limit must lie in (0, 1] of the ceiling");
+  if constexpr (detail::is_rise_phase<Correction>::value) {
+    const double horizon = t.rise_horizon.value(), threshold = t.rise_threshold.value();
+    if (!std::isfinite(horizon) || !(horizon > 0))
+      return make_error(Errc::invalid_argument, fn + "the rise horizon must be a positive time");
+    if (!std::isfinite(threshold) || !(threshold > 0))
+      return make_error(Errc::invalid_argument, fn + "the rise threshold must be a positive pressure");
+  }
 
   BoostControllerDesign<Controller> d{};
   WastegateServoOptions so = t.servo;
@@ -126,8 +148,8 @@ template <class Controller>
   if (!speed_loop) return make_error(speed_loop.error().code, fn + speed_loop.error().message);
 
   const double limit = t.correction_limit * ceiling;
-  Correction f_boost{};
-  if constexpr (detail::is_boost_pid<Correction>::value) {
+  FBoost f_boost{};
+  if constexpr (detail::is_boost_pid<FBoost>::value) {
     auto p = imc_boost_controller(Kp_boost, units::seconds(Tp), t.speed_time_constant, t.boost_time_constant);
     if (!p) return make_error(p.error().code, fn + "F_boost: " + p.error().message);
     d.boost_imc = *p;
@@ -146,7 +168,14 @@ template <class Controller>
     f_boost = *ci;
   }
 
-  d.controller = Controller(typename Controller::boost_loop_type(f1, f_boost, t.speed_ceiling, t.inner_band), *speed_loop, *servo);
+  Correction correction{};
+  if constexpr (detail::is_rise_phase<Correction>::value) {
+    d.rise = RisePhaseParameters{Kp_boost, t.rise_horizon, t.rise_threshold, units::seconds(slow)};
+    correction = Correction(f_boost, d.rise);
+  } else {
+    correction = f_boost;
+  }
+  d.controller = Controller(typename Controller::boost_loop_type(f1, correction, t.speed_ceiling, t.inner_band), *speed_loop, *servo);
   return d;
 }
 
