@@ -144,7 +144,8 @@ Imc<double>::input pid_input(double p_ref, double p) {
 }
 }  // namespace
 
-static_assert(assert_block<RiseFBoost>());
+static_assert(assert_block<RiseFBoost>() && assert_block<WithRisePhase<Imc<float>>>() &&
+              assert_block<WithRisePhase<ConditionalIntegrator<float>>>());
 static_assert(std::is_trivially_copyable_v<RiseController<float>>);
 
 TEST_CASE("the rise phase adds e / K_p with F_boost held until the boost's rate will cover the rest",
@@ -157,16 +158,18 @@ TEST_CASE("the rise phase adds e / K_p with F_boost held until the boost's rate 
     CHECK_FALSE(loop.correction().rising());
     (void)pid.step(pid_input(150e3, 150e3));
   }
-  // the request steps to 190 kPa, the boost rises by 2 kPa a sample (200 kPa/s once two samples
-  // have risen): the phase ends at the first j with e_j = 40 - 2 j kPa <= T_h 200 kPa/s = 10 kPa,
-  // j = 15
+  // the request steps to 190 kPa; the boost rises by 2 kPa a sample to 170 kPa at j = 10, then by
+  // 4 kPa. The rate over two samples, (p_j - p_j-2) / 20 ms, is 200 kPa/s up to j = 10, 300 at
+  // j = 11 and 400 from j = 12: T_h times it is 10, 15 and 20 kPa against e_j = 20, 16 and 12 kPa,
+  // so the phase ends at j = 12 (a rate over one sample, 400 kPa/s at j = 11, would end it there)
+  auto boost = [](int j) { return j <= 10 ? 150e3 + 2e3 * j : 170e3 + 4e3 * (j - 10); };
   const double ff = zero_slope_speed(190e3, 100e3, 298.0);
-  for (int j = 0; j <= 15; ++j) {
+  for (int j = 0; j <= 12; ++j) {
     CAPTURE(j);
-    const double p = 150e3 + 2e3 * j, e = 190e3 - p;
+    const double p = boost(j), e = 190e3 - p;
     const auto y = loop.step(rise_input(190e3, p));
     CHECK(y.feedforward.value() == Approx(ff).epsilon(1e-12));
-    if (j < 15) {
+    if (j < 12) {
       const double held = Imc<double>::command_of(pid.step_held(pid_input(190e3, p))).value();
       CHECK(loop.correction().rising());
       CHECK(y.turbo_speed_reference.value() == Approx(ff + held + e / rise_kp).epsilon(1e-12));
@@ -184,7 +187,20 @@ TEST_CASE("the rise phase adds e / K_p with F_boost held until the boost's rate 
   CHECK_FALSE(loop.correction().rising());
 }
 
-TEST_CASE("a boost that stops rising ends the rise phase after its minimum samples", "[cascade][boost_loop][rise]") {
+TEST_CASE("in the rise phase the ceiling's anti-windup does not reach F_boost", "[cascade][boost_loop][rise]") {
+  RiseLoop loop = rise_loop();
+  for (int k = 0; k < 3; ++k) (void)loop.step(rise_input(230e3, 230e3));
+  // the request steps to 310 kPa, 80 kPa short: omega_ff 20 494 rad/s + F_boost's P 4 000 + e / K_p
+  // 4 000, cut to the 18 000 rad/s ceiling
+  for (int j = 0; j < 4; ++j) {
+    const auto y = loop.step(rise_input(310e3, 230e3 + 1e3 * j));
+    CHECK(loop.correction().rising());
+    CHECK(y.turbo_speed_reference.value() == ceiling);
+    CHECK(loop.correction().inner().integrator() == 0.0);  // told the cut, it would wind down
+  }
+}
+
+TEST_CASE("a boost that stops rising ends the rise phase after its minimum samples, a creeping one after its maximum", "[cascade][boost_loop][rise]") {
   RiseLoop loop = rise_loop();
   for (int k = 0; k < 3; ++k) (void)loop.step(rise_input(150e3, 150e3));
   // the boost stays at 150 kPa: the phase's samples 1 to 5 hold, the sixth ends it
@@ -194,6 +210,18 @@ TEST_CASE("a boost that stops rising ends the rise phase after its minimum sampl
   }
   (void)loop.step(rise_input(190e3, 150e3));
   CHECK_FALSE(loop.correction().rising());
+  // a boost that creeps (10 Pa a sample, 1 kPa/s: T_h times it 50 Pa, e about 40 kPa) ends it only
+  // by the phase's length: 20 samples here
+  RiseLoop creeping(zero_slope<double>(),
+                    RiseFBoost(rise_pid(), {rise_kp, units::seconds(rise_horizon), units::kPa(10.0), units::seconds(rise_ts), 5, 20}),
+                    units::rad_per_s(ceiling));
+  for (int k = 0; k < 3; ++k) (void)creeping.step(rise_input(150e3, 150e3));
+  for (int j = 0; j < 20; ++j) {
+    (void)creeping.step(rise_input(190e3, 150e3 + 10.0 * j));
+    CHECK(creeping.correction().rising());
+  }
+  (void)creeping.step(rise_input(190e3, 150e3 + 200.0));
+  CHECK_FALSE(creeping.correction().rising());
 }
 
 TEST_CASE("only a rising request above the threshold starts the rise phase, and a bad sample ends it",
@@ -206,15 +234,18 @@ TEST_CASE("only a rising request above the threshold starts the rise phase, and 
   (void)loop.step(rise_input(150e3, 150e3));
   CHECK_FALSE(rising_after(158e3, 150e3));  // 8 kPa above: below the threshold
   CHECK_FALSE(rising_after(158e3, 140e3));  // 18 kPa above, the request unchanged
-  CHECK_FALSE(rising_after(150e3, 140e3));  // 10 kPa above, the request falling
+  CHECK_FALSE(rising_after(150e3, 130e3));  // 20 kPa above, the request falling
   CHECK(rising_after(175e3, 140e3));        // 35 kPa above, rising
-  // a non-finite boost pressure ends it; the reference stays finite within [0, ceiling]
+  // a non-finite boost pressure ends it: F_boost's own output, which holds on it, without the
+  // phase's term
+  Imc<double> inner = loop.correction().inner();
   const auto y = loop.step(rise_input(175e3, NAN));
   CHECK_FALSE(loop.correction().rising());
-  CHECK(std::isfinite(y.turbo_speed_reference.value()));
-  CHECK(y.turbo_speed_reference.value() >= 0.0);
-  CHECK(y.turbo_speed_reference.value() <= ceiling);
-  CHECK(rising_after(185e3, 150e3));
+  CHECK(y.correction.value() == Imc<double>::command_of(inner.step(pid_input(175e3, NAN))).value());
+  CHECK(std::abs(y.correction.value()) < 2000.0);
+  // a request step on a bad sample starts the phase at the next good one
+  (void)loop.step(rise_input(190e3, NAN));
+  CHECK(rising_after(190e3, 140e3));
   loop.reset_correction();  // as the controller does while the servo searches
   CHECK_FALSE(loop.correction().rising());
   // with a horizon of 0 there is none: F_boost alone, to the bit
@@ -391,6 +422,7 @@ TEMPLATE_TEST_CASE("the composed controller steps without allocating and stays i
   // the thesis' cascade, and the same with the rise phase around its F_boost
   SECTION("without the rise phase") { hostile_run(thesis_controller<T>()); }
   SECTION("with the rise phase") { hostile_run(rise_controller<T>()); }
+  SECTION("with the rise phase around an IMC F_boost") { hostile_run(rise_controller<T, Imc<T>>()); }
 }
 
 TEST_CASE("design_boost_controller derives every gain by the IMC rules and names bad models", "[cascade][design]") {
@@ -440,11 +472,12 @@ TEST_CASE("design_boost_controller derives every gain by the IMC rules and names
   using CR = BoostController<ZeroSlopeSetpoint<double>, WithRisePhase<Imc<double>>, EmpiricalCompensator<double>>;
   BoostTuning tr = t;
   tr.rise_horizon = units::ms(60.0);
+  tr.rise_threshold = units::kPa(12.0);
   const auto dr = design_boost_controller<CR>(zero_slope<double>(), comp, m, tr).value();
   CHECK(dr.controller.boost_loop().correction().has_rise_phase());
   CHECK(dr.rise.boost_gain == 15.0);
   CHECK(dr.rise.horizon.value() == Approx(0.06));
-  CHECK(dr.rise.threshold.value() == Approx(10e3));
+  CHECK(dr.rise.threshold.value() == Approx(12e3));
   CHECK(dr.rise.sample_time.value() == Approx(0.01));
   REQUIRE(dr.boost_imc);  // F_boost inside it designed as without it
   CHECK(dr.boost_imc->Kp == Approx(d.boost_imc->Kp));

@@ -55,15 +55,17 @@ ThesisController<T> thesis_controller() {
   return design_boost_controller<ThesisController<T>>(zero_slope<T>(), comp, m, t).value().controller;
 }
 
-/// The same cascade with the rise phase around its F_boost (K_p 15 Pa per rad/s, T_h 55 ms).
-template <class T> using RiseController = BoostController<ZeroSlopeSetpoint<T>, WithRisePhase<ConditionalIntegrator<T>>, EmpiricalCompensator<T>>;
+/// The same cascade with the rise phase around its F_boost (K_p 15 Pa per rad/s, T_h 55 ms), the
+/// conditional integrator or another.
+template <class T, class FBoost = ConditionalIntegrator<T>>
+using RiseController = BoostController<ZeroSlopeSetpoint<T>, WithRisePhase<FBoost>, EmpiricalCompensator<T>>;
 
-template <class T>
-RiseController<T> rise_controller() {
+template <class T, class FBoost = ConditionalIntegrator<T>>
+RiseController<T, FBoost> rise_controller() {
   BoostTuning t;
   t.speed_ceiling = units::rad_per_s(ceiling);
   auto comp = design_empirical_compensator<T>(test::empirical_compensator).value();
-  return design_boost_controller<RiseController<T>>(zero_slope<T>(), comp, plant_models, t).value().controller;
+  return design_boost_controller<RiseController<T, FBoost>>(zero_slope<T>(), comp, plant_models, t).value().controller;
 }
 
 /// The same cascade with the physical set point (4.13) of `physical_law`, which reads the air-flow

@@ -11,7 +11,8 @@
 // parameters. The conditional integrator is given the wastegate position the speed loop
 // commanded last (u_wg of (4.26)). When a limit (0 or the ceiling) cuts the sum, a PID-type
 // F_boost is told the correction that was applied (its anti-windup), so that it does not wind
-// up against a limit it cannot pass; the conditional integrator has its own condition.
+// up against a limit it cannot pass; the conditional integrator has its own condition. (F_boost
+// may be either in WithRisePhase, rise_phase.hpp, which withholds that in its phase.)
 //
 // With `feedforward_only` (a boost-pressure sensor that is not trusted) F_boost is held reset
 // and omega_comp is zero: the set point's feed-forward with the speed loop.

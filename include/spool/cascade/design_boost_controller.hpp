@@ -17,8 +17,9 @@
 //             loop K_p K_I / s the closed-loop time constant Tc_boost, the choice for an outer
 //             loop that is to remove the static error only, slower than the inner loops.
 //   rise:     for F_boost = WithRisePhase<Pid or ConditionalIntegrator> (rise_phase.hpp), the
-//             rise phase around the F_boost above: K_p from the boost model, T_h the tuning's
-//             rise_horizon, the samples at the slow period N Ts.
+//             rise phase around the F_boost above: K_p from the boost model, T_h and the
+//             threshold the tuning's rise_horizon and rise_threshold, the samples at the slow
+//             period N Ts.
 //   servo:    design_wastegate_servo() (4.47)-(4.56) from the actuator's motor model (3.38).
 //   f1, f_turb: taken as given, from their fitting tools (setpoint/, compensator/).
 //

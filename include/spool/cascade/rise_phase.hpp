@@ -11,20 +11,27 @@
 // = omega_ff + omega_comp lies above the turbo speed and the speed loop keeps the wastegate shut.
 // The phase ends at the first sample where
 //
-//   e <= T_h dp_ic/dt     (dp_ic/dt over the last two samples)
+//   e <= T_h dp_ic/dt     dp_ic/dt = (p_ic[k] - p_ic[k-2]) / (2 Ts)
 //
 // the boost will rise by the rest within the horizon T_h, which stands for the servo's opening and
 // the boost's lag; or where e <= 0; or where the boost has stopped rising (dp_ic/dt <= 0) after
-// `min_samples` of the phase. Then F_boost runs as before, from the integrator it held. It is a
-// switching rule in the manner of a time-optimal control: shut until the switch, then the loops.
+// `min_samples` of the phase; or after `max_samples` whatever the boost does. Then F_boost runs on
+// as before. A Pid does so from the integrator it held. A ConditionalIntegrator does not: its
+// reset of (4.26) acts while held, and the phase (the wastegate shut, the boost short) is what
+// triggers it, so after `hold_samples` of the phase its integrator is zero. It is a switching rule
+// in the manner of a time-optimal control: shut until the switch, then the loops.
 //
 // While the phase lasts the wrapper passes no anti-windup (track) to F_boost: the limits cut the
 // phase's term, not F_boost's output.
 //
 // Ports:   as F_boost's: input { reference p_ref, measurement p_ic (, wastegate_position) },
 //          output { correction (F_boost's command, with the phase's term), rising }
-// Run time: a non-finite p_ref or p_ic ends the phase and leaves the boost's history alone; the
-// output is F_boost's (which holds on a non-finite input) plus a finite term.
+// Run time: a non-finite p_ref or p_ic ends the phase (F_boost's own control, which holds its
+// output on such an input, takes over) and leaves the history of both alone, so that a request
+// step on a bad sample starts the phase at the next good one. After reset() (which the cascade
+// does while the servo searches or a supervisor holds the wastegate) the history is unknown and
+// a request already standing starts no phase. In the phase the output is F_boost's held output
+// plus a finite term.
 #pragma once
 
 #include <cmath>
@@ -39,13 +46,14 @@
 namespace spool {
 
 /// The rise phase's parameters (above). A gain, horizon or sample time that is not positive and
-/// finite leaves the phase out: the wrapper is then F_boost.
+/// finite, or a threshold that is not finite, leaves the phase out: the wrapper is then F_boost.
 struct RisePhaseParameters {
   double boost_gain = 0;                                 ///< K_p of (5.1), Pa per rad/s
   units::Time<double> horizon = units::seconds(0.0);     ///< T_h: ends once e <= T_h dp_ic/dt
   units::Pressure<double> threshold = units::kPa(10.0);  ///< a rising request this far above p_ic starts it
   units::Time<double> sample_time = units::ms(10.0);     ///< the loop's period, for dp_ic/dt
   std::uint32_t min_samples = 5;                         ///< before a boost that stopped rising ends it
+  std::uint32_t max_samples = 300;                       ///< the phase ends after these, whatever the boost does
 };
 
 namespace detail {
@@ -76,12 +84,16 @@ class WithRisePhase {
   WithRisePhase() noexcept = default;
   WithRisePhase(const FBoost& f_boost, const RisePhaseParameters& p) noexcept : f_boost_(f_boost) {
     const double k = p.boost_gain, h = p.horizon.value(), ts = p.sample_time.value(), pt = p.threshold.value();
-    if (std::isfinite(k) && k > 0 && std::isfinite(h) && h > 0 && std::isfinite(ts) && ts > 0 && std::isfinite(pt)) {
-      gain_ = static_cast<scalar>(1.0 / k);
+    const auto g = static_cast<scalar>(1.0 / k), r = static_cast<scalar>(0.5 / ts);
+    if (std::isfinite(k) && k > 0 && std::isfinite(h) && h > 0 && std::isfinite(ts) && ts > 0 && std::isfinite(pt) &&
+        std::isfinite(g) && std::isfinite(r) && std::isfinite(static_cast<scalar>(h)) &&
+        std::isfinite(static_cast<scalar>(pt))) {
+      gain_ = g;
       horizon_ = static_cast<scalar>(h);
-      rate_scale_ = static_cast<scalar>(0.5 / ts);
+      rate_scale_ = r;
       threshold_ = static_cast<scalar>(pt);
       min_samples_ = p.min_samples;
+      max_samples_ = p.max_samples < 1000000u ? p.max_samples : 1000000u;
     }
   }
 
@@ -133,25 +145,23 @@ class WithRisePhase {
         samples_ = 0;
       }
       if (rising_) {
-        if (samples_ <= min_samples_) ++samples_;
+        if (samples_ <= max_samples_) ++samples_;
         const scalar rate = (p - boost_before_) * rate_scale_;
         const bool coasts = e <= horizon_ * rate;  // false while the rate is not known (NaN)
         const bool stalled = samples_ > min_samples_ && !(rate > scalar(0));
-        if (e <= scalar(0) || coasts || stalled) rising_ = false;
+        if (e <= scalar(0) || coasts || stalled || samples_ > max_samples_) rising_ = false;
       }
-    }
-    if (std::isfinite(p)) {
       boost_before_ = boost_last_;
       boost_last_ = p;
+      request_last_ = p_ref;
     }
-    if (std::isfinite(p_ref)) request_last_ = p_ref;
     return rising_;
   }
 
   FBoost f_boost_{};
   // 1 / K_p (0: no phase), T_h, the threshold, 1 / (2 Ts) for the rate over two samples
   scalar gain_{0}, horizon_{0}, threshold_{0}, rate_scale_{0};
-  std::uint32_t min_samples_{0}, samples_{0};
+  std::uint32_t min_samples_{0}, max_samples_{0}, samples_{0};
   bool rising_ = false;
   scalar boost_last_{std::numeric_limits<scalar>::quiet_NaN()};
   scalar boost_before_{std::numeric_limits<scalar>::quiet_NaN()};
