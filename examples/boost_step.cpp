@@ -347,8 +347,9 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
       return run_cascade(name, std::type_identity<ThesisCascade<ZeroSlopeSetpoint<double>, FB, Comp>>{});
     };
     return with_f_turb([&](auto comp) {
-      return fb == "integrator" ? with_rise(std::type_identity<Integrator>{}, [&](auto f) { return named(comp, f); })
-                                : with_rise(std::type_identity<Imc>{}, [&](auto f) { return named(comp, f); });
+      auto with_comp = [&](auto f_boost) { return named(comp, f_boost); };
+      return fb == "integrator" ? with_rise(std::type_identity<Integrator>{}, with_comp)
+                                : with_rise(std::type_identity<Imc>{}, with_comp);
     });
   };
   for (const auto& [sp, fb] : cascades)

@@ -43,9 +43,13 @@ static_assert(std::is_trivially_copyable_v<BoostController<PhysicalSetpoint<doub
 static_assert(std::is_trivially_copyable_v<BaselineController<float, 4, 5>>);
 static_assert(assert_block<BaselineController<double, 4, 5>>());
 
-template <class T>
-typename BoostLoop<ZeroSlopeSetpoint<T>, ConditionalIntegrator<T>>::input loop_input(double p_ref, double p, double u_wg, double n_t) {
-  typename BoostLoop<ZeroSlopeSetpoint<T>, ConditionalIntegrator<T>>::input in{};
+using IntegratorLoop = BoostLoop<ZeroSlopeSetpoint<double>, ConditionalIntegrator<double>>;
+
+/// A boost loop's input: the request at 0.1 kg/s, 100 kPa and 298 K ambient.
+template <class Loop>
+typename Loop::input loop_input(double p_ref, double p, double u_wg, double n_t) {
+  using T = typename Loop::scalar;
+  typename Loop::input in{};
   in.request = {units::Pressure<T>::from_value(T(p_ref)), units::MassFlow<T>::from_value(T(0.1)),
                 units::Pressure<T>::from_value(T(100e3)), units::Temperature<T>::from_value(T(298))};
   in.boost_pressure = units::Pressure<T>::from_value(T(p));
@@ -63,7 +67,7 @@ TEST_CASE("the boost loop adds F_boost to the set point and limits the sum to th
   // two samples at 180 kPa requested, 170 kPa measured, the wastegate half open: K_I Ts e each
   double correction = 0;
   for (int k = 0; k < 2; ++k) {
-    const auto y = loop.step(loop_input<double>(180e3, 170e3, 0.5, 10000.0));
+    const auto y = loop.step(loop_input<IntegratorLoop>(180e3, 170e3, 0.5, 10000.0));
     correction += ki * ts * 10e3;
     CHECK(y.feedforward.value() == Approx(zero_slope_speed(180e3, 100e3, 298.0)).epsilon(1e-12));
     CHECK(y.correction.value() == Approx(correction).epsilon(1e-12));
@@ -71,7 +75,7 @@ TEST_CASE("the boost loop adds F_boost to the set point and limits the sum to th
     CHECK_FALSE(y.at_ceiling);
   }
   // a request the ceiling cuts: the reference is the ceiling
-  const auto y = loop.step(loop_input<double>(290e3, 170e3, 0.5, 10000.0));
+  const auto y = loop.step(loop_input<IntegratorLoop>(290e3, 170e3, 0.5, 10000.0));
   CHECK(y.turbo_speed_reference.value() == ceiling);
   CHECK(y.at_ceiling);
 }
@@ -83,12 +87,12 @@ TEST_CASE("F_boost integrates only while the speed loop has settled near its ref
                                                                           units::rad_per_s(band));
   const double ff = zero_slope_speed(180e3, 100e3, 298.0);
   // the turbo 1000 rad/s short of its reference: held
-  for (int k = 0; k < 5; ++k) CHECK(loop.step(loop_input<double>(180e3, 170e3, 0.5, ff - 1000.0)).correction.value() == 0.0);
+  for (int k = 0; k < 5; ++k) CHECK(loop.step(loop_input<IntegratorLoop>(180e3, 170e3, 0.5, ff - 1000.0)).correction.value() == 0.0);
   // within the band: integrates
-  CHECK(loop.step(loop_input<double>(180e3, 170e3, 0.5, ff - 100.0)).correction.value() == Approx(ki * ts * 10e3));
+  CHECK(loop.step(loop_input<IntegratorLoop>(180e3, 170e3, 0.5, ff - 100.0)).correction.value() == Approx(ki * ts * 10e3));
   // the reset of (4.26) still acts while held: the wastegate shut and the boost short for 5 samples
-  for (int k = 0; k < 5; ++k) (void)loop.step(loop_input<double>(180e3, 170e3, 0.0, ff - 1000.0));
-  CHECK(loop.step(loop_input<double>(180e3, 170e3, 0.0, ff - 1000.0)).correction.value() == 0.0);
+  for (int k = 0; k < 5; ++k) (void)loop.step(loop_input<IntegratorLoop>(180e3, 170e3, 0.0, ff - 1000.0));
+  CHECK(loop.step(loop_input<IntegratorLoop>(180e3, 170e3, 0.0, ff - 1000.0)).correction.value() == 0.0);
 }
 
 TEST_CASE("an IMC F_boost at the ceiling does not wind up", "[cascade][boost_loop][imc]") {
@@ -129,13 +133,7 @@ RiseLoop rise_loop(double horizon = rise_horizon) {
                   RiseFBoost(rise_pid(), {rise_kp, units::seconds(horizon), units::kPa(10.0), units::seconds(rise_ts), 5}),
                   units::rad_per_s(ceiling));
 }
-RiseLoop::input rise_input(double p_ref, double p) {
-  RiseLoop::input x{};
-  x.request = {units::Pressure<double>::from_value(p_ref), units::kg_per_s(0.1), units::kPa(100.0), units::kelvin(298.0)};
-  x.boost_pressure = units::Pressure<double>::from_value(p);
-  x.turbo_speed = units::rad_per_s(10000.0);
-  return x;
-}
+RiseLoop::input rise_input(double p_ref, double p) { return loop_input<RiseLoop>(p_ref, p, 0.0, 10000.0); }
 Imc<double>::input pid_input(double p_ref, double p) {
   Imc<double>::input x{};
   x.reference = units::Pressure<double>::from_value(p_ref);
@@ -250,16 +248,13 @@ TEST_CASE("only a rising request above the threshold starts the rise phase, and 
   CHECK_FALSE(loop.correction().rising());
   // with a horizon of 0 there is none: F_boost alone, to the bit
   RiseLoop none = rise_loop(0.0);
-  BoostLoop<ZeroSlopeSetpoint<double>, Imc<double>> plain(zero_slope<double>(), rise_pid(), units::rad_per_s(ceiling));
+  using PlainLoop = BoostLoop<ZeroSlopeSetpoint<double>, Imc<double>>;
+  PlainLoop plain(zero_slope<double>(), rise_pid(), units::rad_per_s(ceiling));
   CHECK_FALSE(none.correction().has_rise_phase());
   for (auto [p_ref, p] : {std::pair{150e3, 150e3}, {190e3, 150e3}, {190e3, 160e3}, {190e3, 175e3}}) {
     const double w = none.step(rise_input(p_ref, p)).turbo_speed_reference.value();
     CHECK_FALSE(none.correction().rising());
-    auto in = BoostLoop<ZeroSlopeSetpoint<double>, Imc<double>>::input{};
-    in.request = rise_input(p_ref, p).request;
-    in.boost_pressure = units::Pressure<double>::from_value(p);
-    in.turbo_speed = units::rad_per_s(10000.0);
-    CHECK(w == plain.step(in).turbo_speed_reference.value());
+    CHECK(w == plain.step(loop_input<PlainLoop>(p_ref, p, 0.0, 10000.0)).turbo_speed_reference.value());
   }
 }
 

@@ -83,15 +83,14 @@ class WithRisePhase {
 
   WithRisePhase() noexcept = default;
   WithRisePhase(const FBoost& f_boost, const RisePhaseParameters& p) noexcept : f_boost_(f_boost) {
-    const double k = p.boost_gain, h = p.horizon.value(), ts = p.sample_time.value(), pt = p.threshold.value();
-    const auto g = static_cast<scalar>(1.0 / k), r = static_cast<scalar>(0.5 / ts);
-    if (std::isfinite(k) && k > 0 && std::isfinite(h) && h > 0 && std::isfinite(ts) && ts > 0 && std::isfinite(pt) &&
-        std::isfinite(g) && std::isfinite(r) && std::isfinite(static_cast<scalar>(h)) &&
-        std::isfinite(static_cast<scalar>(pt))) {
+    // in the scalar type: a gain or rate scale that is 0, negative, NaN or beyond its range leaves the phase out
+    const auto g = static_cast<scalar>(1.0 / p.boost_gain), h = static_cast<scalar>(p.horizon.value()),
+               r = static_cast<scalar>(0.5 / p.sample_time.value()), pt = static_cast<scalar>(p.threshold.value());
+    if (std::isfinite(g) && g > 0 && std::isfinite(h) && h > 0 && std::isfinite(r) && r > 0 && std::isfinite(pt)) {
       gain_ = g;
-      horizon_ = static_cast<scalar>(h);
+      horizon_ = h;
       rate_scale_ = r;
-      threshold_ = static_cast<scalar>(pt);
+      threshold_ = pt;
       min_samples_ = p.min_samples;
       max_samples_ = p.max_samples < 1000000u ? p.max_samples : 1000000u;
     }
