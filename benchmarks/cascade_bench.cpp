@@ -2,7 +2,8 @@
 // compensator every tenth step, the servo every step), float and double, with the servo's end
 // stops known; of the same inside the supervisor (every monitor and protection at 1 ms), and of
 // the baseline (a wastegate table and a PID on boost pressure) with the same servo, both driven
-// by the instruction counts' closed-loop inputs. Wall time, for information.
+// by the instruction counts' closed-loop inputs, as is boost_step's default cascade (the physical
+// set point and the IMC F_boost with the rise phase). Wall time, for information.
 #include "bench_common.hpp"
 
 #include "boost_controller_setup.hpp"
@@ -50,6 +51,12 @@ void BM_SupervisedController(benchmark::State& state) {
 }
 
 template <class T>
+void BM_RisePhaseController(benchmark::State& state) {
+  const auto c = spool::bench::make_rise_phase_controller<T>();
+  spool::bench::step_through(state, c, spool::bench::closed_loop_inputs<T>(c), controller_step);
+}
+
+template <class T>
 void BM_BaselineController(benchmark::State& state) {
   using B = BaselineController<T, 2, 2>;
   // the small plant's steady wastegate positions for 150 and 200 kPa at every engine speed, and
@@ -66,6 +73,8 @@ void BM_BaselineController(benchmark::State& state) {
 
 SPOOL_BENCHMARK(BM_BoostController<float>)->Name("boost_controller/float/1ms_step");
 SPOOL_BENCHMARK(BM_BoostController<double>)->Name("boost_controller/double/1ms_step");
+SPOOL_BENCHMARK(BM_RisePhaseController<float>)->Name("boost_controller_rise_phase/float/1ms_step");
+SPOOL_BENCHMARK(BM_RisePhaseController<double>)->Name("boost_controller_rise_phase/double/1ms_step");
 SPOOL_BENCHMARK(BM_SupervisedController<float>)->Name("supervised/float/1ms_step");
 SPOOL_BENCHMARK(BM_SupervisedController<double>)->Name("supervised/double/1ms_step");
 SPOOL_BENCHMARK(BM_BaselineController<float>)->Name("baseline/float/1ms_step");

@@ -98,37 +98,37 @@ if(SPOOL_BUILD_TESTS)
              COMMAND Python3::Interpreter ${goals} --csv ${CMAKE_CURRENT_BINARY_DIR}/boost_sweep.csv)
     set_tests_properties(example.boost_goals_sweep PROPERTIES FIXTURES_REQUIRED boost_sweep_csv LABELS "example;sweep"
                          PASS_REGULAR_EXPRESSION
-                         "physical \\+ imc: every goal met on 2 of 7.*map \\+ imc: every goal met on 6 of 7")
+                         "physical \\+ imc: every goal met on 7 of 7.*map \\+ imc: every goal met on 4 of 7")
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/goals)
     add_test(NAME example.boost_goals_run
-             COMMAND Python3::Interpreter ${goals} $<TARGET_FILE:boost_step> --steps 0:120:160
+             COMMAND Python3::Interpreter ${goals} $<TARGET_FILE:boost_step> --steps 0:140:220
                      --out ${CMAKE_CURRENT_BINARY_DIR}/goals)
     set_tests_properties(example.boost_goals_run PROPERTIES LABELS "example;sweep"
                          PASS_REGULAR_EXPRESSION
-                         "120 -> 160 kPa +cascade physical \\+ imc .* misses: settling 1\\.3[0-9]+ s")
+                         "140 -> 220 kPa +cascade physical \\+ imc .* misses: settling 1\\.1[0-9]+ s")
   endif()
-  # the rise phase (docs/cascade/boost_controller.md, "A rise phase"): the sweep with its
-  # configuration, and the goals checked on its rows
+  # the cascade without the rise phase, with the set point fitted to the map and F_boost at
+  # 600 ms (docs/cascade/boost_controller.md, "Without the rise phase"): the sweep and its verdicts
   if(Python3_Interpreter_FOUND)
-    file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/rise_phase)
-    add_test(NAME example.boost_sweep_rise_phase
-             COMMAND boost_step --sweep --rise-phase --setpoint-data engine --tc-boost 0.45
-                     --out ${CMAKE_CURRENT_BINARY_DIR}/rise_phase)
-    set_tests_properties(example.boost_sweep_rise_phase PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*boost_sweep.csv"
-                         LABELS "example;sweep" FIXTURES_SETUP boost_sweep_rise_csv)
-    add_test(NAME example.boost_goals_rise_phase
-             COMMAND Python3::Interpreter ${goals} --csv ${CMAKE_CURRENT_BINARY_DIR}/rise_phase/boost_sweep.csv)
-    set_tests_properties(example.boost_goals_rise_phase PROPERTIES FIXTURES_REQUIRED boost_sweep_rise_csv
+    file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/no_rise_phase)
+    add_test(NAME example.boost_sweep_no_rise_phase
+             COMMAND boost_step --sweep --no-rise-phase --setpoint-data map
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/no_rise_phase)
+    set_tests_properties(example.boost_sweep_no_rise_phase PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*boost_sweep.csv"
+                         LABELS "example;sweep" FIXTURES_SETUP boost_sweep_no_rise_csv)
+    add_test(NAME example.boost_goals_no_rise_phase
+             COMMAND Python3::Interpreter ${goals} --csv ${CMAKE_CURRENT_BINARY_DIR}/no_rise_phase/boost_sweep.csv)
+    set_tests_properties(example.boost_goals_no_rise_phase PROPERTIES FIXTURES_REQUIRED boost_sweep_no_rise_csv
                          LABELS "example;sweep" PASS_REGULAR_EXPRESSION
-                         "physical \\+ imc \\(rise phase\\): every goal met on 7 of 7.*map \\+ imc \\(rise phase\\): every goal met on 4 of 7")
+                         "physical \\+ imc \\(no rise phase\\): every goal met on 2 of 7.*map \\+ imc \\(no rise phase\\): every goal met on 6 of 7")
   endif()
-  # the physical set point fitted to the engine's steady states instead of the compressor map; in
+  # the physical set point fitted to the compressor map instead of the engine's steady states; in
   # the sweep label, which the sanitizer preset leaves out: example.boost_step runs the same code
   # there but for the fit's data
-  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/engine_fit)
-  add_test(NAME example.boost_step_engine_fit COMMAND boost_step --setpoint-data engine --out ${CMAKE_CURRENT_BINARY_DIR}/engine_fit)
-  set_tests_properties(example.boost_step_engine_fit PROPERTIES
-                       PASS_REGULAR_EXPRESSION "speed error mean [0-9.]+ % over [0-9]+ steady states.*wrote .*boost_step.csv"
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/map_fit)
+  add_test(NAME example.boost_step_map_fit COMMAND boost_step --setpoint-data map --out ${CMAKE_CURRENT_BINARY_DIR}/map_fit)
+  set_tests_properties(example.boost_step_map_fit PROPERTIES
+                       PASS_REGULAR_EXPRESSION "speed error mean [0-9.]+ % over the compressor map.*wrote .*boost_step.csv"
                        LABELS "example;sweep")
   # every fault experiment: in the sweep label, which the sanitizer preset leaves out
   add_test(NAME example.fault_injection COMMAND fault_injection --out ${CMAKE_CURRENT_BINARY_DIR})

@@ -7,19 +7,23 @@
 //   boost_step [--rpm 3000] [--load 1.59] [--from 170] [--to 210] [--setpoint physical|map|zero-slope]
 //              [--boost imc|integrator] [--all] [--sweep] [--json] [--out DIR]
 //              [--tc-speed S] [--tc-boost S] [--kb K] [--band RAD_S] [--pi 0|1] [--tc-baseline S]
-//              [--throttle-kp KP] [--throttle-ti S] [--setpoint-data map|engine] [--held-range]
-//              [--compensator-error] [--compensator empirical|physical] [--rise-phase]
+//              [--throttle-kp KP] [--throttle-ti S] [--setpoint-data engine|map] [--held-range]
+//              [--compensator-error] [--compensator empirical|physical] [--rise-phase|--no-rise-phase]
 //              [--rise-horizon S] [--rise-threshold KPA]
 //
 // --load in g per revolution (0: wide-open throttle), --from/--to in kPa. --all runs every set
 // point with each F_boost, then the default cascade with f_turb at the air flow at the requested
 // boost and at the measured air flow, and the thesis' feedback speed loop (Fig. 4.20, f_turb at
 // the measured air flow). The tuning options override BoostTuning's (design_boost_controller.hpp) and
-// BaselineTuning's defaults. --rise-phase gives every cascade's F_boost the rise phase
-// (WithRisePhase, cascade/rise_phase.hpp; the names say "(rise phase)"), with the horizon
-// --rise-horizon (BoostTuning::rise_horizon, 55 ms) and --rise-threshold. --setpoint-data chooses what the physical set
-// point (4.13) is fitted to (PhysicalSetpointData, sim/boost_design.hpp): the compressor map (the default) or the
-// engine's steady states. Prints a table (or, with --json, one JSON object), writes boost_step.csv (the first cascade),
+// BaselineTuning's defaults.
+// Every cascade's F_boost has the rise phase (WithRisePhase, cascade/rise_phase.hpp), with the
+// horizon --rise-horizon (BoostTuning::rise_horizon, 55 ms) and --rise-threshold, and F_boost's
+// time constant of rise_phase_tuning() (450 ms) unless --tc-boost gives another. --no-rise-phase
+// leaves the phase out (the names say "(no rise phase)"), with BoostTuning's 600 ms; --rise-phase,
+// the default, puts it back.
+// --setpoint-data chooses what the physical set point (4.13) is fitted to (PhysicalSetpointData,
+// sim/boost_design.hpp): the engine's steady states (the default here) or the compressor map.
+// Prints a table (or, with --json, one JSON object), writes boost_step.csv (the first cascade),
 // boost_step_baseline.csv, boost_step_limit.csv and boost_step.png.
 // --sweep runs the steps of the sweep (wide-open throttle, steps of 40, 60 and 80 kPa at 2000 and
 // 3000 rpm, and the thesis' 170 -> 210 kPa at 3000 rpm and 1.59 g/rev), each with the
@@ -319,14 +323,14 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
     return physical_f_turb ? f(std::type_identity<PhysicalCompensator<double>>{})
                            : f(std::type_identity<EmpiricalCompensator<double>>{});
   };
-  // f(std::type_identity<F_boost>) for F_boost alone or with the rise phase (--rise-phase)
+  // f(std::type_identity<F_boost>) for F_boost with the rise phase, or alone (--no-rise-phase)
   auto with_rise = [&](auto f_boost, auto f) -> bool {
     using FB = typename decltype(f_boost)::type;
     return rise_phase ? f(std::type_identity<WithRisePhase<FB>>{}) : f(f_boost);
   };
   // what the cascades' names say of the chosen f_turb and F_boost
   const std::string variant_name =
-      std::string(physical_f_turb ? " (physical f_turb)" : "") + (rise_phase ? " (rise phase)" : "");
+      std::string(physical_f_turb ? " (physical f_turb)" : "") + (rise_phase ? "" : " (no rise phase)");
   // the named set point and F_boost, with the chosen f_turb
   auto run_named = [&](const std::string& sp, const std::string& fb) -> bool {
     const std::string name = "cascade " + sp + " + " + fb + variant_name;
@@ -459,10 +463,11 @@ int main(int argc, char** argv) {
   o.boost_after = 210e3;
   std::string out = ".", setpoint = "physical", boost = "imc";
   bool json = false, all = false, sweep = false, held_range = false, compensator_error = false, physical_f_turb = false;
-  bool rise_phase = false;
+  bool rise_phase = true;
   BoostTuning tuning;
+  std::optional<double> tc_boost;  // --tc-boost; else the tuning's of the chosen F_boost
   BaselineTuning baseline_tuning;
-  PhysicalSetpointData setpoint_data = PhysicalSetpointData::compressor_map;
+  PhysicalSetpointData setpoint_data = PhysicalSetpointData::engine_steady_states;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has = i + 1 < argc;
@@ -493,7 +498,7 @@ int main(int argc, char** argv) {
     else if (a == "--tc-speed" && has)
       tuning.speed_time_constant = units::seconds(std::atof(argv[++i]));
     else if (a == "--tc-boost" && has)
-      tuning.boost_time_constant = units::seconds(std::atof(argv[++i]));
+      tc_boost = std::atof(argv[++i]);
     else if (a == "--kb" && has)
       tuning.speed_back_calculation = std::atof(argv[++i]);
     else if (a == "--throttle-kp" && has)
@@ -502,8 +507,8 @@ int main(int argc, char** argv) {
       o.throttle.Ti = std::atof(argv[++i]);
     else if (a == "--band" && has)
       tuning.inner_band = units::rad_per_s(std::atof(argv[++i]));
-    else if (a == "--rise-phase")
-      rise_phase = true;
+    else if (a == "--rise-phase" || a == "--no-rise-phase")
+      rise_phase = a == "--rise-phase";
     else if (a == "--rise-horizon" && has)
       tuning.rise_horizon = units::seconds(std::atof(argv[++i]));
     else if (a == "--rise-threshold" && has)
@@ -531,6 +536,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  tuning.boost_time_constant =
+      tc_boost ? units::seconds(*tc_boost) : (rise_phase ? rise_phase_tuning() : BoostTuning{}).boost_time_constant;
   if (sweep && (json || all)) {
     std::fprintf(stderr, "boost_step: --sweep writes its own rows as CSV; --json and --all do not apply to it\n");
     return 2;

@@ -4,9 +4,13 @@ docs/cascade/boost_controller.md, so that the table is produced from the program
 
   ./build/release/examples/boost_step --sweep --out DIR && scripts/sweep_table.py DIR/boost_sweep.csv
   scripts/sweep_table.py --controller "cascade physical + imc" --travel DEFAULT.csv FAST.csv
+  scripts/sweep_table.py --controller "cascade physical + imc" --travel NO_RISE.csv \
+      --travel-match "cascade physical + imc (no rise phase)" --travel-label "without the rise phase" DEFAULT.csv
 
 --controller keeps one controller's rows (and drops the column); --travel adds the wastegate
-travel, with the travel of the same row in DEFAULT.csv in brackets."""
+travel, with the travel of the same step and controller in DEFAULT.csv in brackets
+(--travel-match: of that controller instead; --travel-label: what the column's heading calls
+DEFAULT.csv, "default tuning" unless given)."""
 import argparse
 import csv
 import math
@@ -23,6 +27,8 @@ def main():
     ap.add_argument("csv")
     ap.add_argument("--controller", help="only this controller's rows, as the CSV names it")
     ap.add_argument("--travel", metavar="DEFAULT_CSV", help="add the wastegate travel, DEFAULT_CSV's in brackets")
+    ap.add_argument("--travel-match", metavar="NAME", help="the controller of DEFAULT_CSV to compare with")
+    ap.add_argument("--travel-label", default="default tuning", help="the heading's name for DEFAULT_CSV")
     a = ap.parse_args()
     rows = list(csv.DictReader(open(a.csv, newline="")))
     key = lambda r: (r["engine_speed_rpm"], r["air_per_rev_g"], r["boost_from_kpa"], r["boost_to_kpa"], r["controller"])
@@ -30,7 +36,7 @@ def main():
     head = ["rpm", "load", "step [kPa]", "limit t90 [s]"] + ([] if a.controller else ["controller"])
     head += ["t90 [s]", "t90 / limit", "overshoot", "settling after t90 [s]", "ss error [kPa]", "oscillation"]
     if a.travel:
-        head.append("wastegate travel (default tuning)")
+        head.append(f"wastegate travel ({a.travel_label})")
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))
     for r in rows:
@@ -46,7 +52,7 @@ def main():
                   "not settled" if math.isnan(settle) else f"{settle:.2f}", f'{float(r["steady_state_error_kpa"]):.2f}',
                   f'{100 * float(r["oscillation"]):.1f} %']
         if a.travel:
-            d = default.get(key(r))
+            d = default.get(key(r)[:-1] + (a.travel_match or r["controller"],))
             cells.append(f'{float(r["wastegate_travel"]):.2f}' + (f' ({float(d["wastegate_travel"]):.2f})' if d else ""))
         print("| " + " | ".join(cells) + " |")
 

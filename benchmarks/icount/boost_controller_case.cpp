@@ -5,7 +5,9 @@
 // cases. Beside each, the same controller composed by hand from the same blocks
 // (`/hand-composed`) and, in float, written by hand in C (`/c-reference`,
 // benchmarks/c_reference/boost_controller.c): what the composition costs, and what the whole
-// of the C++ costs against the plain C of the same arithmetic.
+// of the C++ costs against the plain C of the same arithmetic. And boost_step's default cascade,
+// with the rise phase around its IMC F_boost (`boost_controller_rise_phase/`), on the paths
+// where the phase acts or is left by a bad sample.
 #include "icount.hpp"
 
 #include "boost_controller_inputs.hpp"
@@ -28,10 +30,10 @@ using spool::icount::count_steps;
 
 /// The controller from a fixed start: reset() (which the harness calls before counting)
 /// restores it, end stops known or not.
-template <class T>
+template <class T, class Controller_ = bench::BenchBoostController<T>>
 struct StartedController {
   using scalar = T;
-  using Controller = bench::BenchBoostController<T>;
+  using Controller = Controller_;
   using input = EcuSignals<T>;
   using output = typename Controller::output;
   Controller start, c;
@@ -185,6 +187,33 @@ void count_class(const std::string& name, const bench::BenchBoostController<T>& 
   }
 }
 
+/// The rise-phase cascade on the closed-loop class (each request step of 45 kPa starts the
+/// phase) and the non-finite one; composed only, there is no hand-written copy of it.
+template <class T>
+void rise_phase_cases(const std::string& scalar_name) {
+  const std::string base = "boost_controller_rise_phase/" + scalar_name;
+  const auto running = bench::make_rise_phase_controller<T>();
+  using Started = StartedController<T, bench::RisePhaseBoostController<T>>;
+  for (const auto& [name, inputs] : {std::pair{base + "/closed_loop", bench::closed_loop_inputs<T>(running)},
+                                     std::pair{base + "/nonfinite", bench::nonfinite_inputs<T>()}}) {
+    Started block{running, running};
+    std::vector<bool> slow;
+    std::size_t rising = 0;  // slow steps in the phase: the class must take its path
+    for (const auto& in : inputs) {
+      (void)block.step(in);
+      slow.push_back(block.c.slow_loops_ran());
+      rising += block.c.slow_loops_ran() && block.c.boost_loop().correction().rising();
+    }
+    if (name.ends_with("/closed_loop") && rising == 0) {
+      std::fprintf(stderr, "icount: %s: the inputs never start the rise phase\n", name.c_str());
+      std::exit(1);
+    }
+    block.reset();
+    count_steps(name + "/every_step", block, inputs);
+    count_selected_steps(name + "/slow_step", block, inputs, slow);
+  }
+}
+
 template <class T>
 void boost_controller_cases(const std::string& scalar_name) {
   const std::string base = "boost_controller/" + scalar_name;
@@ -208,4 +237,6 @@ void boost_controller_cases(const std::string& scalar_name) {
 void boost_controller_cases() {
   boost_controller_cases<float>("float");
   boost_controller_cases<double>("double");
+  rise_phase_cases<float>("float");
+  rise_phase_cases<double>("double");
 }

@@ -476,6 +476,17 @@ TEST_CASE("design_boost_controller derives every gain by the IMC rules and names
   CHECK(dr.rise.sample_time.value() == Approx(0.01));
   REQUIRE(dr.boost_imc);  // F_boost inside it designed as without it
   CHECK(dr.boost_imc->Kp == Approx(d.boost_imc->Kp));
+  // rise_phase_tuning(): (4.25) with Tc_boost = 0.45 s, everything else BoostTuning's
+  BoostTuning tp = rise_phase_tuning();
+  CHECK(tp.boost_time_constant.value() == Approx(0.45));
+  CHECK(tp.speed_time_constant.value() == t.speed_time_constant.value());
+  CHECK(tp.rise_horizon.value() == t.rise_horizon.value());
+  CHECK(tp.inner_band.value() == t.inner_band.value());
+  tp.speed_ceiling = t.speed_ceiling;
+  const auto dp = design_boost_controller<CR>(zero_slope<double>(), comp, m, tp).value();
+  REQUIRE(dp.boost_imc);
+  CHECK(dp.boost_imc->Kp == Approx((0.1 + 0.1) / (15.0 * 0.45)));
+  CHECK(dp.boost_imc->Ti == Approx(0.2));
   for (auto [horizon, threshold, says] : {std::tuple{-0.01, 10e3, "rise horizon must be a positive time"},
                                           {0.0, 10e3, "rise horizon must be a positive time"},
                                           {0.05, 0.0, "rise threshold must be a positive pressure"}}) {

@@ -75,6 +75,16 @@ struct BoostTuning {
   WastegateServoOptions servo{};                               ///< its sample_time is set to fast_period
 };
 
+/// The tuning for an F_boost with the rise phase: Tc of (4.25) 450 ms, the rest BoostTuning's.
+/// After the phase F_boost has only the set point's error left to remove, and a faster one
+/// removes the overshoot just above the 2 % band that 600 ms left for over a second
+/// (docs/cascade/boost_controller.md, "The rise phase").
+[[nodiscard]] inline BoostTuning rise_phase_tuning() {
+  BoostTuning t;
+  t.boost_time_constant = units::ms(450.0);
+  return t;
+}
+
 /// The controller and every gain derived for it.
 template <class Controller>
 struct BoostControllerDesign {
