@@ -53,7 +53,7 @@ BenchBoostController<T> make_boost_controller() {
 /// steady states at 3000 rpm and 1.59 g/rev
 template <class T>
 RisePhaseBoostController<T> make_rise_phase_controller() {
-  const auto f1 = design_physical_setpoint<T>({3.448e-4, 23.99, -4.546e6}, units::rad_per_s(21750.0)).value();
+  const auto f1 = design_physical_setpoint<T>({3.422e-4, 25.11, -4.639e6}, units::rad_per_s(21750.0)).value();
   return designed_with_stops<RisePhaseBoostController<T>>(f1, rise_phase_tuning());
 }
 

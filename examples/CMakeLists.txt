@@ -105,14 +105,15 @@ if(SPOOL_BUILD_TESTS)
                      --out ${CMAKE_CURRENT_BINARY_DIR}/goals)
     set_tests_properties(example.boost_goals_run PROPERTIES LABELS "example;sweep"
                          PASS_REGULAR_EXPRESSION
-                         "140 -> 220 kPa +cascade physical \\+ imc .* misses: settling 1\\.1[0-9]+ s")
+                         "140 -> 220 kPa +cascade physical \\+ imc .* every goal met")
   endif()
-  # the cascade without the rise phase, with the set point fitted to the map and F_boost at
-  # 600 ms (docs/cascade/boost_controller.md, "Without the rise phase"): the sweep and its verdicts
+  # the cascade without the rise phase, with the set point fitted to the map, F_boost at 600 ms
+  # and the calibration's steady states at BoostCalibrationOptions' loads
+  # (docs/cascade/boost_controller.md, "Without the rise phase"): the sweep and its verdicts
   if(Python3_Interpreter_FOUND)
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/no_rise_phase)
     add_test(NAME example.boost_sweep_no_rise_phase
-             COMMAND boost_step --sweep --no-rise-phase --setpoint-data map
+             COMMAND boost_step --sweep --no-rise-phase --setpoint-data map --calibration-loads 0.9,1.1,1.3,1.5,1.7
                      --out ${CMAKE_CURRENT_BINARY_DIR}/no_rise_phase)
     set_tests_properties(example.boost_sweep_no_rise_phase PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*boost_sweep.csv"
                          LABELS "example;sweep" FIXTURES_SETUP boost_sweep_no_rise_csv)

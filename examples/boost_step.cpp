@@ -9,7 +9,7 @@
 //              [--tc-speed S] [--tc-boost S] [--kb K] [--band RAD_S] [--pi 0|1] [--tc-baseline S]
 //              [--throttle-kp KP] [--throttle-ti S] [--setpoint-data engine|map] [--held-range]
 //              [--compensator-error] [--compensator empirical|physical] [--rise-phase|--no-rise-phase]
-//              [--rise-horizon S] [--rise-threshold KPA]
+//              [--rise-horizon S] [--rise-threshold KPA] [--calibration-loads G,G,...]
 //
 // --load in g per revolution (0: wide-open throttle), --from/--to in kPa. --all runs every set
 // point with each F_boost, then the default cascade with f_turb at the air flow at the requested
@@ -23,6 +23,9 @@
 // the default, puts it back.
 // --setpoint-data chooses what the physical set point (4.13) is fitted to (PhysicalSetpointData,
 // sim/boost_design.hpp): the engine's steady states (the default here) or the compressor map.
+// --calibration-loads sets the loads (g/rev) of the steady states the compensators and that set
+// point are fitted on: 0.9 to 2.1 in steps of 0.2 by default, BoostCalibrationOptions' 0.9 to 1.7
+// and on to the air charges the wide-open steps reach.
 // Prints a table (or, with --json, one JSON object), writes boost_step.csv (the first cascade),
 // boost_step_baseline.csv, boost_step_limit.csv and boost_step.png.
 // --sweep runs the steps of the sweep (wide-open throttle, steps of 40, 60 and 80 kPa at 2000 and
@@ -60,6 +63,12 @@
 namespace {
 using namespace spool;
 using namespace spool::sim;
+
+/// The loads of the steady states the compensators and the engine-fitted set point are fitted on,
+/// kg/rev: BoostCalibrationOptions' 0.9-1.7 g/rev and on to 2.1, because at wide-open throttle the
+/// steps reach more than 1.7 (2.2 g/rev at 220 kPa and 3000 rpm), and a fit without those air
+/// charges is 5 723 rad/s off there (docs/cascade/boost_controller.md, "The rise phase")
+const std::vector<double> experiment_loads{0.9e-3, 1.1e-3, 1.3e-3, 1.5e-3, 1.7e-3, 1.9e-3, 2.1e-3};
 
 using Integrator = ConditionalIntegrator<double>;
 using Imc = Pid<double, units::si::pressure, units::si::angular_velocity>;
@@ -147,12 +156,12 @@ int print_held_range(const plant::MeanValueEngine& engine, const BoostStepOption
 }
 
 /// The compensator f_turb (the physical one if `physical`, else the empirical one) as the experiment calibrates
-/// it (over every engine speed of BoostCalibrationOptions), against the engine's steady states at the experiment's
+/// it (over every engine speed and load of `co`), against the engine's steady states at the experiment's
 /// engine speed: wide open and at --load, at the calibration's wastegate positions. Its error there is the speed loop's
 /// to remove, and where f_turb^-1 at each steady state's own air flow returns nearly the same position for every speed,
 /// the path from the virtual speed to the wastegate has almost no gain.
-int print_compensator_error(const plant::MeanValueEngine& engine, const BoostStepOptions& o, bool physical) {
-  const BoostCalibrationOptions co;
+int print_compensator_error(const plant::MeanValueEngine& engine, const BoostStepOptions& o,
+                            const BoostCalibrationOptions& co, bool physical) {
   auto cal = calibrate_boost_controller(engine, o.plant.actuator, co);
   if (!cal) {
     std::fprintf(stderr, "boost_step: %s\n", cal.error().message.c_str());
@@ -244,16 +253,16 @@ struct Experiment {
 /// the named cascades (set point, F_boost), optionally the feedback speed loop, and the baseline.
 std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, const BoostStepOptions& o,
                                          const BoostTuning& tuning, const BaselineTuning& baseline_tuning,
-                                         PhysicalSetpointData setpoint_data, bool physical_f_turb, bool rise_phase,
+                                         const BoostCalibrationOptions& calibration, bool physical_f_turb,
+                                         bool rise_phase,
                                          const std::vector<std::pair<std::string, std::string>>& cascades,
                                          bool feedback_row, bool verbose) {
-  BoostCalibrationOptions co;
+  BoostCalibrationOptions co = calibration;
   co.identification_rpm = o.engine_speed_rpm;
   co.identification_load = o.air_per_rev;  // 0: wide open, as the experiment
   co.identification_from = o.boost_before;
   co.identification_to = 0.5 * (o.boost_before + o.boost_after);
   co.baseline_load = co.identification_load;
-  co.physical_setpoint_data = setpoint_data;
   auto cal = calibrate_boost_controller(engine, o.plant.actuator, co);
   if (!cal) {
     std::fprintf(stderr, "boost_step: %s\n", cal.error().message.c_str());
@@ -398,7 +407,7 @@ std::optional<Experiment> run_experiment(const plant::MeanValueEngine& engine, c
 
 /// The sweep: one row per experiment and controller, to `path` and to stdout.
 int run_sweep(const plant::MeanValueEngine& engine, const BoostStepOptions& base, const BoostTuning& tuning,
-              const BaselineTuning& baseline_tuning, PhysicalSetpointData setpoint_data, bool physical_f_turb,
+              const BaselineTuning& baseline_tuning, const BoostCalibrationOptions& calibration, bool physical_f_turb,
               bool rise_phase, const std::string& path) {
   struct Step {
     double rpm, load, from, to;
@@ -428,7 +437,7 @@ int run_sweep(const plant::MeanValueEngine& engine, const BoostStepOptions& base
     o.air_per_rev = s.load;
     o.boost_before = s.from;
     o.boost_after = s.to;
-    auto x = run_experiment(engine, o, tuning, baseline_tuning, setpoint_data, physical_f_turb, rise_phase, cascades,
+    auto x = run_experiment(engine, o, tuning, baseline_tuning, calibration, physical_f_turb, rise_phase, cascades,
                             false, false);
     if (!x) {
       std::fclose(f);
@@ -467,7 +476,9 @@ int main(int argc, char** argv) {
   BoostTuning tuning;
   std::optional<double> tc_boost;  // --tc-boost; else the tuning's of the chosen F_boost
   BaselineTuning baseline_tuning;
-  PhysicalSetpointData setpoint_data = PhysicalSetpointData::engine_steady_states;
+  BoostCalibrationOptions calibration;  // the set point's data and the steady states' loads; the rest per step
+  calibration.physical_setpoint_data = PhysicalSetpointData::engine_steady_states;
+  calibration.loads = experiment_loads;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has = i + 1 < argc;
@@ -521,7 +532,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "boost_step: --setpoint-data is engine or map\n");
         return 2;
       }
-      setpoint_data = v == "map" ? PhysicalSetpointData::compressor_map : PhysicalSetpointData::engine_steady_states;
+      calibration.physical_setpoint_data =
+          v == "map" ? PhysicalSetpointData::compressor_map : PhysicalSetpointData::engine_steady_states;
     } else if (a == "--compensator" && has) {
       const std::string v = argv[++i];
       if (v != "empirical" && v != "physical") {
@@ -529,6 +541,24 @@ int main(int argc, char** argv) {
         return 2;
       }
       physical_f_turb = v == "physical";
+    } else if (a == "--calibration-loads" && has) {
+      calibration.loads.clear();
+      std::string list = argv[++i];
+      for (std::size_t at = 0; at <= list.size();) {
+        const std::size_t comma = std::min(list.find(',', at), list.size());
+        // the load in g/rev read as kg/rev ("1.7" as "1.7e-3"), so that it is the same double as the
+        // literal 1.7e-3 of BoostCalibrationOptions
+        const std::string kg = list.substr(at, comma - at) + "e-3";
+        char* end = nullptr;
+        const double load = std::strtod(kg.c_str(), &end);
+        if (comma == at || end != kg.c_str() + kg.size() || !(load > 0) || !std::isfinite(load)) {
+          std::fprintf(stderr,
+                       "boost_step: --calibration-loads is a comma-separated list of positive loads in g/rev\n");
+          return 2;
+        }
+        calibration.loads.push_back(load);
+        at = comma + 1;
+      }
     } else if (a == "--tc-baseline" && has)
       baseline_tuning.closed_loop_time_constant = units::seconds(std::atof(argv[++i]));
     else {
@@ -554,16 +584,16 @@ int main(int argc, char** argv) {
   }
   const plant::MeanValueEngine engine;
   if (held_range) return print_held_range(engine, o);
-  if (compensator_error) return print_compensator_error(engine, o, physical_f_turb);
+  if (compensator_error) return print_compensator_error(engine, o, calibration, physical_f_turb);
   if (sweep)
-    return run_sweep(engine, o, tuning, baseline_tuning, setpoint_data, physical_f_turb, rise_phase,
+    return run_sweep(engine, o, tuning, baseline_tuning, calibration, physical_f_turb, rise_phase,
                      out + "/boost_sweep.csv");
   std::vector<std::pair<std::string, std::string>> cascades{{setpoint, boost}};
   if (all)
     for (const char* sp : {"physical", "map", "zero-slope"})
       for (const char* fb : {"integrator", "imc"})
         if (sp != setpoint || fb != boost) cascades.emplace_back(sp, fb);
-  auto x = run_experiment(engine, o, tuning, baseline_tuning, setpoint_data, physical_f_turb, rise_phase, cascades, all,
+  auto x = run_experiment(engine, o, tuning, baseline_tuning, calibration, physical_f_turb, rise_phase, cascades, all,
                           !json);
   if (!x) return 1;
   const auto& rows = x->rows;
