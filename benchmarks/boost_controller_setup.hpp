@@ -2,9 +2,9 @@
 // conditional integrator (4.26), the empirical compensator (4.36) and the speed loop with its
 // reference fed forward, the electric wastegate servo at 1 ms and the loops at 10 ms, with
 // the servo's end stops already known (an ECU learns them at key-on). Parameters of the VEP4
-// engine's fit, as in examples/boost_step. Beside it, boost_step's default cascade: the physical
-// set point (4.13) fitted to the engine, the IMC F_boost (4.24) with the rise phase, the same
-// compensator and servo.
+// engine's fit, as in examples/boost_step. Beside it, boost_step's default structure: the physical
+// set point (4.13) fitted to the engine, the IMC F_boost (4.24) with the rise phase, with this
+// file's compensator coefficients and servo.
 #pragma once
 
 #include "spool/cascade/design_boost_controller.hpp"
@@ -49,8 +49,8 @@ BenchBoostController<T> make_boost_controller() {
   return designed_with_stops<BenchBoostController<T>>(f1, BoostTuning{});
 }
 
-/// boost_step's default cascade; c1, c2, c3 of (4.13) as boost_step fits them to the engine's
-/// steady states at 3000 rpm and 1.59 g/rev
+/// boost_step's default structure; c1, c2, c3 of (4.13) as boost_step fits them to the engine's
+/// steady states (every engine speed and load of its calibration; it prints them)
 template <class T>
 RisePhaseBoostController<T> make_rise_phase_controller() {
   const auto f1 = design_physical_setpoint<T>({3.422e-4, 25.11, -4.639e6}, units::rad_per_s(21750.0)).value();

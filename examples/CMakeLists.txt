@@ -63,8 +63,8 @@ if(SPOOL_BUILD_TESTS)
   set_tests_properties(example.boost_step_compensator_error PROPERTIES
                        PASS_REGULAR_EXPRESSION "wide open ${row}.* 1\\.59 ${row}" LABELS "example;sweep")
   # the physical compensator (4.28)-(4.32) in its place: its speed at the shut stop at 3000 rpm,
-  # wide open and at 1.59 g/rev, within 400 rad/s of the engine's (the empirical one is 5723 and
-  # 599 rad/s high there), and the step run with it
+  # wide open and at 1.59 g/rev, within 400 rad/s of the engine's (the empirical one is 4386 and
+  # 405 rad/s high there), and the step run with it
   add_test(NAME example.boost_step_compensator_error_physical
            COMMAND boost_step --rpm 3000 --load 1.59 --compensator-error --compensator physical)
   set(near "+0\\.00 +[0-9.]+ +0\\.[0-9]+ +[0-9]+ +[0-9]+ +[-+][0-3]?[0-9]?[0-9] +0\\.[0-9]+")

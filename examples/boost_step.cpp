@@ -31,8 +31,9 @@
 // --sweep runs the steps of the sweep (wide-open throttle, steps of 40, 60 and 80 kPa at 2000 and
 // 3000 rpm, and the thesis' 170 -> 210 kPa at 3000 rpm and 1.59 g/rev), each with the
 // three set points (IMC F_boost) and the baseline, and writes one row per step and controller to
-// boost_sweep.csv (and prints them). The tuning and throttle options apply to the sweep; the
-// step and controller options (--rpm ... --boost, --all, --json) do not.
+// boost_sweep.csv (and prints them). The tuning, throttle, rise-phase, calibration, set-point data and
+// compensator options apply to the sweep; the step and controller options (--rpm ... --boost,
+// --all, --json) do not.
 // --all's rows "requested m_c,SP", "measured m_a" and "Fig. 4.20 loop" are always the physical set point with the
 // IMC F_boost, with the chosen f_turb.
 // A run that steps before the throttle's loop holds its air mass (air_mass_held()) gets a warning on stderr.
@@ -66,8 +67,9 @@ using namespace spool::sim;
 
 /// The loads of the steady states the compensators and the engine-fitted set point are fitted on,
 /// kg/rev: BoostCalibrationOptions' 0.9-1.7 g/rev and on to 2.1, because at wide-open throttle the
-/// steps reach more than 1.7 (2.2 g/rev at 220 kPa and 3000 rpm), and a fit without those air
-/// charges is 5 723 rad/s off there (docs/cascade/boost_controller.md, "The rise phase")
+/// steps reach more than 1.7 (2.2 g/rev at 220 kPa and 3000 rpm); without those air charges in the
+/// fit, 140 -> 220 kPa there crept for 1.1 s after the rise phase (docs/cascade/boost_controller.md,
+/// "The rise phase")
 const std::vector<double> experiment_loads{0.9e-3, 1.1e-3, 1.3e-3, 1.5e-3, 1.7e-3, 1.9e-3, 2.1e-3};
 
 using Integrator = ConditionalIntegrator<double>;

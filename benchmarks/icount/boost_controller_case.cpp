@@ -5,9 +5,9 @@
 // cases. Beside each, the same controller composed by hand from the same blocks
 // (`/hand-composed`) and, in float, written by hand in C (`/c-reference`,
 // benchmarks/c_reference/boost_controller.c): what the composition costs, and what the whole
-// of the C++ costs against the plain C of the same arithmetic. And boost_step's default cascade,
-// with the rise phase around its IMC F_boost (`boost_controller_rise_phase/`), on the paths
-// where the phase acts or is left by a bad sample.
+// of the C++ costs against the plain C of the same arithmetic. And boost_step's default structure,
+// with the rise phase around its IMC F_boost (`boost_controller_rise_phase/`), on the closed-loop
+// class, where the phase acts, and the non-finite one.
 #include "icount.hpp"
 
 #include "boost_controller_inputs.hpp"

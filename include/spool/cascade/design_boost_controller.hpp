@@ -69,7 +69,7 @@ struct BoostTuning {
   units::AngularVelocity<double> inner_band = units::AngularVelocity<double>::from_value(200.0);
   double position_tolerance = 0.005;                           ///< of (4.26)
   /// T_h of F_boost's rise phase (rise_phase.hpp), with K_p from the boost model; used by a
-  /// WithRisePhase F_boost only (55 ms: docs/cascade/boost_controller.md, "A rise phase")
+  /// WithRisePhase F_boost only (55 ms: docs/cascade/boost_controller.md, "The rise phase")
   units::Time<double> rise_horizon = units::ms(55.0);
   units::Pressure<double> rise_threshold = units::kPa(10.0);   ///< a rising request this far above p_ic starts it
   WastegateServoOptions servo{};                               ///< its sample_time is set to fast_period

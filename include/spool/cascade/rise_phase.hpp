@@ -1,5 +1,5 @@
 // A rise phase for the outer loop's F_boost (a choice beyond the thesis;
-// docs/cascade/boost_controller.md, "A rise phase"): WithRisePhase<FBoost> is F_boost with it,
+// docs/cascade/boost_controller.md, "The rise phase"): WithRisePhase<FBoost> is F_boost with it,
 // in BoostLoop's place for F_boost, so that a cascade without it carries none of its code.
 //
 // A request that rises to more than `threshold` above the measured boost starts the phase. In it
