@@ -145,6 +145,9 @@ Imc<double>::input pid_input(double p_ref, double p) {
 static_assert(assert_block<RiseFBoost>() && assert_block<WithRisePhase<Imc<float>>>() &&
               assert_block<WithRisePhase<ConditionalIntegrator<float>>>());
 static_assert(std::is_trivially_copyable_v<RiseController<float>>);
+// boost_step's default structure: the physical set point and the IMC F_boost with the phase
+static_assert(std::is_trivially_copyable_v<
+              BoostController<PhysicalSetpoint<float>, WithRisePhase<Imc<float>>, EmpiricalCompensator<float>>>);
 
 TEST_CASE("the rise phase adds e / K_p with F_boost held until the boost's rate will cover the rest",
           "[cascade][boost_loop][rise]") {
