@@ -70,7 +70,11 @@ using namespace spool::sim;
 /// steps reach more than 1.7 (2.2 g/rev at 220 kPa and 3000 rpm); without those air charges in the
 /// fit, 140 -> 220 kPa there crept for 1.1 s after the rise phase (docs/cascade/boost_controller.md,
 /// "The rise phase")
-const std::vector<double> experiment_loads{0.9e-3, 1.1e-3, 1.3e-3, 1.5e-3, 1.7e-3, 1.9e-3, 2.1e-3};
+std::vector<double> experiment_loads() {
+  auto loads = BoostCalibrationOptions{}.loads;
+  loads.insert(loads.end(), {1.9e-3, 2.1e-3});
+  return loads;
+}
 
 using Integrator = ConditionalIntegrator<double>;
 using Imc = Pid<double, units::si::pressure, units::si::angular_velocity>;
@@ -480,7 +484,7 @@ int main(int argc, char** argv) {
   BaselineTuning baseline_tuning;
   BoostCalibrationOptions calibration;  // the set point's data and the steady states' loads; the rest per step
   calibration.physical_setpoint_data = PhysicalSetpointData::engine_steady_states;
-  calibration.loads = experiment_loads;
+  calibration.loads = experiment_loads();
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has = i + 1 < argc;
